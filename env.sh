@@ -1,0 +1,21 @@
+# Source me for interactive use: ROS 1, this package's devel space and its venv.
+#   source env.sh && roslaunch path_planning sim.launch
+# Works from a shell where pyenv's python3 comes first on PATH: ROS tools then use Debian's Python.
+_pp_root=$(cd "$(dirname "${BASH_SOURCE[0]:-$0}")" && pwd)
+if [ ! -f "$_pp_root/.catkin_ws/devel/setup.bash" ] || [ ! -x "$_pp_root/.venv/bin/python3" ]; then
+  echo "path_planning: not set up yet — run 'make setup' in $_pp_root first" >&2
+  return 1 2>/dev/null || exit 1
+fi
+[ -f /opt/ros/noetic/setup.bash ] && source /opt/ros/noetic/setup.bash
+source "$_pp_root/.catkin_ws/devel/setup.bash"
+# The venv (--system-site-packages) sees Debian's ROS modules plus pybullet; its python3 comes first,
+# so `python3`, `#!/usr/bin/env python3` tools (hztest, publishtest) and our nodes see the same modules.
+export VIRTUAL_ENV="$_pp_root/.venv"
+export PATH="$VIRTUAL_ENV/bin:/usr/bin:$PATH"
+# Nodes start with #!/usr/bin/python3 (the interpreter catkin was built with): let it see the venv too.
+_pp_site=$("$VIRTUAL_ENV/bin/python3" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')
+case ":${PYTHONPATH:-}:" in *":$_pp_site:"*) ;; *) export PYTHONPATH="${PYTHONPATH:+$PYTHONPATH:}$_pp_site" ;; esac
+export PYENV_VERSION=system
+unset _pp_site
+export PATH_PLANNING_ROOT="$_pp_root"
+unset _pp_root

@@ -1,0 +1,38 @@
+"""A node that shows the planning world in Rviz: walls and a virtual obstacle set, latched.
+
+Useful on its own (look at a world or an obstacle set without starting planners, or over a bag).
+"""
+from __future__ import annotations
+
+import sys
+
+import rospy
+from visualization_msgs.msg import MarkerArray
+
+from path_planning.ros.markers import marker_array, world_markers
+from path_planning.world import WorldError, build_world
+
+
+class WorldMarkersNode:
+    """Publishes ``~markers`` (latched MarkerArray) for ``~world`` + ``~obstacles``."""
+
+    def __init__(self):
+        self.world_path = rospy.get_param("~world", "") or None
+        self.obstacles = rospy.get_param("~obstacles", "none")
+        self.frame_id = rospy.get_param("~frame_id", "map")
+        world, oset = build_world(self.world_path, self.obstacles)
+        self.world = world
+        self.pub = rospy.Publisher("~markers", MarkerArray, queue_size=1, latch=True)
+        self.pub.publish(marker_array(world_markers(world, self.frame_id), self.frame_id))
+        rospy.loginfo("world_markers: %d walls, %d virtual obstacles (set '%s') on %s",
+                      len(world.walls), len(world.virtual), oset.name, self.pub.resolved_name)
+
+
+def main(argv=None):
+    rospy.init_node("world_markers")
+    try:
+        WorldMarkersNode()
+    except WorldError as exc:
+        rospy.logfatal("world_markers: %s", exc)
+        sys.exit(2)
+    rospy.spin()

@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# One-command set-up (`make setup`): ROS 1, the project venv, the catkin workspace. Idempotent: a
+# second run checks and does no work.
+set -euo pipefail
+
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+VENV="$ROOT/.venv"
+WS="$ROOT/.catkin_ws"
+SYS_PY=/usr/bin/python3
+export PATH="/usr/bin:$PATH"   # pyenv's python3 cannot see ROS: keep Debian's first
+
+log() { printf '[setup] %s\n' "$*"; }
+as_root() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
+
+# 1. ROS 1 -----------------------------------------------------------------------------------------
+if [ -f /opt/ros/noetic/setup.bash ]; then
+  log "using ROS Noetic from /opt/ros/noetic"
+  set +u; source /opt/ros/noetic/setup.bash; set -u
+  if command -v rosdep >/dev/null 2>&1; then
+    rosdep install --from-paths "$ROOT" --ignore-src -y -q || log "rosdep could not install every key (see above)"
+  fi
+  for extra in xvfb imagemagick tmux python3-venv python3-pexpect; do
+    dpkg-query -W -f='${Status}' "$extra" 2>/dev/null | grep -q 'ok installed' || missing_noetic+=" $extra"
+  done
+  if [ -n "${missing_noetic:-}" ]; then as_root apt-get install -y --no-install-recommends $missing_noetic; fi
+else
+  mapfile -t pkgs < <(grep -v '^\s*#' "$ROOT/tools/debian-packages.txt" | awk 'NF{print $1}')
+  missing=()
+  for p in "${pkgs[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'ok installed' || missing+=("$p")
+  done
+  if [ ${#missing[@]} -gt 0 ]; then
+    log "installing ${#missing[@]} Debian packages: ${missing[*]}"
+    as_root apt-get update -q
+    DEBIAN_FRONTEND=noninteractive as_root apt-get install -y -q --no-install-recommends "${missing[@]}"
+  else
+    log "Debian ROS 1 packages present (${#pkgs[@]})"
+  fi
+fi
+
+# 2. venv --------------------------------------------------------------------------------------------
+req_hash=$(sha1sum "$ROOT/tools/requirements.txt" | cut -d' ' -f1)
+if [ ! -x "$VENV/bin/python3" ] || [ "$(cat "$VENV/.requirements.sha1" 2>/dev/null)" != "$req_hash" ]; then
+  log "creating $VENV (system site packages) with $(grep -v '^#' "$ROOT/tools/requirements.txt" | xargs)"
+  "$SYS_PY" -m venv --system-site-packages "$VENV"
+  "$VENV/bin/python3" -m pip install -q --disable-pip-version-check --no-deps -r "$ROOT/tools/requirements.txt"
+  echo "$req_hash" > "$VENV/.requirements.sha1"
+else
+  log "venv up to date: $VENV"
+fi
+check=$("$VENV/bin/python3" - 2>&1 <<'PY'
+import numpy, pybullet, rospy, sklearn
+assert numpy.__file__.startswith("/usr/") or "/opt/ros" in numpy.__file__, \
+    f"numpy must be the system's (Debian's scikit-learn is built against it), not {numpy.__file__}"
+PY
+) || { echo "$check"; log "the venv cannot import what the package needs"; exit 1; }
+
+# 3. catkin workspace ---------------------------------------------------------------------------------
+mkdir -p "$WS/src"
+if [ "$(readlink "$WS/src/path_planning" 2>/dev/null)" != "$ROOT" ]; then
+  rm -f "$WS/src/path_planning"
+  ln -s "$ROOT" "$WS/src/path_planning"
+fi
+build_hash=$(cat "$ROOT/package.xml" "$ROOT/CMakeLists.txt" "$ROOT/setup.py" | sha1sum | cut -d' ' -f1)
+if [ ! -f "$WS/devel/setup.bash" ] || [ "$(cat "$WS/.build.sha1" 2>/dev/null)" != "$build_hash" ]; then
+  log "building the catkin workspace $WS"
+  set +u; [ -f /opt/ros/noetic/setup.bash ] && source /opt/ros/noetic/setup.bash; set -u
+  (cd "$WS" && catkin_make -DPYTHON_EXECUTABLE="$SYS_PY" -DCMAKE_BUILD_TYPE=Release > "$WS/build.log" 2>&1) \
+    || { tail -40 "$WS/build.log"; log "catkin_make failed (full log: $WS/build.log)"; exit 1; }
+  echo "$build_hash" > "$WS/.build.sha1"
+else
+  log "catkin workspace up to date: $WS"
+fi
+log "ready: source $ROOT/env.sh"
