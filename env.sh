@@ -8,6 +8,8 @@ if [ ! -f "$_pp_root/.catkin_ws/devel/setup.bash" ] || [ ! -x "$_pp_root/.venv/b
 fi
 [ -f /opt/ros/noetic/setup.bash ] && source /opt/ros/noetic/setup.bash
 source "$_pp_root/.catkin_ws/devel/setup.bash"
+# The repo itself first, so that `rospack find path_planning` names it (not the workspace link).
+case ":$ROS_PACKAGE_PATH:" in *":$_pp_root:"*) ;; *) export ROS_PACKAGE_PATH="$_pp_root:$ROS_PACKAGE_PATH" ;; esac
 # The venv (--system-site-packages) sees Debian's ROS modules plus pybullet; its python3 comes first,
 # so `python3`, `#!/usr/bin/env python3` tools (hztest, publishtest) and our nodes see the same modules.
 export VIRTUAL_ENV="$_pp_root/.venv"
