@@ -10,11 +10,14 @@ catkin_package()
 
 # Every executable in scripts/ (test/unit/test_package.py checks that none is missing).
 catkin_install_python(PROGRAMS
+  scripts/plan
+  scripts/planner_node
+  scripts/sim_node
   scripts/world_markers
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 
-install(DIRECTORY params worlds
+install(DIRECTORY launch params rviz urdf worlds
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
 )
 

@@ -35,4 +35,4 @@ bench: setup
 	@source env.sh && for b in bench/*.py; do echo "== $$b"; python3 "$$b" || exit 1; done
 
 clean:
-	rm -rf .catkin_ws .venv .pytest_cache
+	rm -rf build .venv .pytest_cache

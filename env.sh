@@ -2,14 +2,12 @@
 #   source env.sh && roslaunch path_planning sim.launch
 # Works from a shell where pyenv's python3 comes first on PATH: ROS tools then use Debian's Python.
 _pp_root=$(cd "$(dirname "${BASH_SOURCE[0]:-$0}")" && pwd)
-if [ ! -f "$_pp_root/.catkin_ws/devel/setup.bash" ] || [ ! -x "$_pp_root/.venv/bin/python3" ]; then
+if [ ! -f "$_pp_root/build/devel/setup.bash" ] || [ ! -x "$_pp_root/.venv/bin/python3" ]; then
   echo "path_planning: not set up yet — run 'make setup' in $_pp_root first" >&2
   return 1 2>/dev/null || exit 1
 fi
 [ -f /opt/ros/noetic/setup.bash ] && source /opt/ros/noetic/setup.bash
-source "$_pp_root/.catkin_ws/devel/setup.bash"
-# The repo itself first, so that `rospack find path_planning` names it (not the workspace link).
-case ":$ROS_PACKAGE_PATH:" in *":$_pp_root:"*) ;; *) export ROS_PACKAGE_PATH="$_pp_root:$ROS_PACKAGE_PATH" ;; esac
+source "$_pp_root/build/devel/setup.bash"
 # The venv (--system-site-packages) sees Debian's ROS modules plus pybullet; its python3 comes first,
 # so `python3`, `#!/usr/bin/env python3` tools (hztest, publishtest) and our nodes see the same modules.
 export VIRTUAL_ENV="$_pp_root/.venv"

@@ -5,7 +5,7 @@ set -euo pipefail
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 VENV="$ROOT/.venv"
-WS="$ROOT/.catkin_ws"
+BUILD="$ROOT/build"
 SYS_PY=/usr/bin/python3
 export PATH="/usr/bin:$PATH"   # pyenv's python3 cannot see ROS: keep Debian's first
 
@@ -55,20 +55,21 @@ assert numpy.__file__.startswith("/usr/") or "/opt/ros" in numpy.__file__, \
 PY
 ) || { echo "$check"; log "the venv cannot import what the package needs"; exit 1; }
 
-# 3. catkin workspace ---------------------------------------------------------------------------------
-mkdir -p "$WS/src"
-if [ "$(readlink "$WS/src/path_planning" 2>/dev/null)" != "$ROOT" ]; then
-  rm -f "$WS/src/path_planning"
-  ln -s "$ROOT" "$WS/src/path_planning"
-fi
+# 3. catkin build (the package is its own workspace) ----------------------------------------------
+# The repo is configured directly with cmake, as catkin_make_isolated does for each package: the
+# devel space then names the repo itself as the package's source (rospack find prints the repo), and
+# the build tree lives in build/, which rosrun skips when it looks for executables.
 build_hash=$(cat "$ROOT/package.xml" "$ROOT/CMakeLists.txt" "$ROOT/setup.py" | sha1sum | cut -d' ' -f1)
-if [ ! -f "$WS/devel/setup.bash" ] || [ "$(cat "$WS/.build.sha1" 2>/dev/null)" != "$build_hash" ]; then
-  log "building the catkin workspace $WS"
+if [ ! -f "$BUILD/devel/setup.bash" ] || [ "$(cat "$BUILD/.build.sha1" 2>/dev/null)" != "$build_hash" ]; then
+  log "building the package (cmake + make) in $BUILD"
+  mkdir -p "$BUILD"
   set +u; [ -f /opt/ros/noetic/setup.bash ] && source /opt/ros/noetic/setup.bash; set -u
-  (cd "$WS" && catkin_make -DPYTHON_EXECUTABLE="$SYS_PY" -DCMAKE_BUILD_TYPE=Release > "$WS/build.log" 2>&1) \
-    || { tail -40 "$WS/build.log"; log "catkin_make failed (full log: $WS/build.log)"; exit 1; }
-  echo "$build_hash" > "$WS/.build.sha1"
+  (cd "$BUILD" && cmake "$ROOT" -DCATKIN_DEVEL_PREFIX="$BUILD/devel" -DCMAKE_INSTALL_PREFIX="$BUILD/install" \
+      -DPYTHON_EXECUTABLE="$SYS_PY" -DCATKIN_ENABLE_TESTING=ON -DCMAKE_BUILD_TYPE=Release && make) \
+      > "$BUILD/build.log" 2>&1 \
+    || { tail -40 "$BUILD/build.log"; log "the catkin build failed (full log: $BUILD/build.log)"; exit 1; }
+  echo "$build_hash" > "$BUILD/.build.sha1"
 else
-  log "catkin workspace up to date: $WS"
+  log "catkin build up to date: $BUILD"
 fi
 log "ready: source $ROOT/env.sh"

@@ -61,3 +61,65 @@ def marker_array(markers: Iterable[Marker], frame_id: str = "map", clear: bool =
         arr.markers.append(delete_all(frame_id))
     arr.markers.extend(markers)
     return arr
+
+
+# --- plans: samples, tree/roadmap, start/goal, path ------------------------------------------------
+
+# Colours of Figure 3.1 and the thesis's code: r1's nodes and path red, r2's nodes green, path black.
+ROBOT_STYLE = {
+    "r1": {"nodes": (1.0, 0.0, 0.0, 1.0), "path": (1.0, 0.0, 0.0, 1.0)},
+    "r2": {"nodes": (0.0, 0.8, 0.0, 1.0), "path": (0.0, 0.0, 0.0, 1.0)},
+}
+OTHER_STYLE = {"nodes": (0.2, 0.4, 1.0, 1.0), "path": (0.1, 0.1, 0.6, 1.0)}
+EDGE_COLOR = (0.55, 0.55, 0.55, 1.0)
+START_COLOR = (0.0, 1.0, 0.0, 1.0)
+GOAL_COLOR = (1.0, 0.0, 0.0, 1.0)
+
+
+def robot_style(robot: str) -> dict:
+    return ROBOT_STYLE.get(robot, OTHER_STYLE)
+
+
+def _points(xy) -> List[Point]:
+    return [Point(float(x), float(y), 0.02) for x, y in xy]
+
+
+def _list_marker(kind: int, ns: str, marker_id: int, rgba, frame_id: str, scale: float, z: float = 0.0) -> Marker:
+    m = Marker(type=kind, action=Marker.ADD, ns=ns, id=marker_id)
+    m.header.frame_id = frame_id
+    m.pose.orientation.w = 1.0
+    m.pose.position.z = z
+    m.scale.x = m.scale.y = m.scale.z = scale
+    m.color = color(rgba)
+    return m
+
+
+def tree_markers(robot: str, nodes, edges, frame_id: str = "map") -> List[Marker]:
+    """Sampled nodes (one SPHERE_LIST) and tree/roadmap edges (one LINE_LIST)."""
+    style = robot_style(robot)
+    m_nodes = _list_marker(Marker.SPHERE_LIST, f"{robot}/nodes", 0, style["nodes"], frame_id, 0.06)
+    m_nodes.points = _points(nodes)
+    m_edges = _list_marker(Marker.LINE_LIST, f"{robot}/edges", 0, EDGE_COLOR, frame_id, 0.015)
+    pts = []
+    for a, b in edges:
+        pts.append(Point(float(nodes[a][0]), float(nodes[a][1]), 0.01))
+        pts.append(Point(float(nodes[b][0]), float(nodes[b][1]), 0.01))
+    m_edges.points = pts
+    return [m_nodes, m_edges]
+
+
+def endpoint_markers(robot: str, start, goal, frame_id: str = "map") -> List[Marker]:
+    """Start (green) and goal (red) squares as POINTS, as the thesis drew them."""
+    out = []
+    for name, xy, rgba in (("start", start, START_COLOR), ("goal", goal, GOAL_COLOR)):
+        m = _list_marker(Marker.POINTS, f"{robot}/{name}", 0, rgba, frame_id, 0.2)
+        m.points = _points([xy])
+        out.append(m)
+    return out
+
+
+def path_marker(robot: str, path, frame_id: str = "map") -> Marker:
+    """The chosen path as one LINE_STRIP (red for r1, black for r2)."""
+    m = _list_marker(Marker.LINE_STRIP, f"{robot}/path", 0, robot_style(robot)["path"], frame_id, 0.05)
+    m.points = [Point(float(x), float(y), 0.05) for x, y in path]
+    return m

@@ -1,0 +1,77 @@
+<launch>
+  <!-- The multi-agent system of the thesis: the simulator with both TurtleBot3 Burgers, one planner
+       node per robot (RRT or PRM), and optionally Rviz. Defaults: Prueba 1's queries (fixed walls). -->
+  <arg name="rviz" default="false" doc="open Rviz with rviz/path_planning.rviz"/>
+  <arg name="gui" default="false" doc="open the pybullet window"/>
+  <arg name="rtf" default="1.0" doc="simulator real-time factor; 0 = as fast as possible"/>
+  <arg name="world" default="$(find path_planning)/worlds/mundo.world" doc="Gazebo SDF world"/>
+  <arg name="obstacles" default="prueba1" doc="virtual obstacle set for both robots (params/obstacles.yaml)"/>
+  <arg name="obstacles_r1" default="$(arg obstacles)" doc="r1's obstacle set (Prueba 3 PRM: prueba3_prm_r1)"/>
+  <arg name="obstacles_r2" default="$(arg obstacles)" doc="r2's obstacle set (Prueba 3 PRM: prueba3_prm_r2)"/>
+  <arg name="algorithm" default="rrt" doc="rrt | prm, for both robots"/>
+  <arg name="algorithm_r1" default="$(arg algorithm)" doc="r1's algorithm"/>
+  <arg name="algorithm_r2" default="$(arg algorithm)" doc="r2's algorithm"/>
+  <arg name="seed" default="1" doc="base seed: r1 uses it, r2 uses seed + 1"/>
+  <arg name="seed_r1" default="$(arg seed)" doc="r1's planner seed"/>
+  <arg name="seed_r2" default="$(eval int(arg('seed')) + 1)" doc="r2's planner seed"/>
+  <arg name="sigma_r1" default="0.7" doc="r1's RRT step, m (Prueba 1 menu default 0.7)"/>
+  <arg name="sigma_r2" default="0.7" doc="r2's RRT step, m"/>
+  <arg name="iterations_r1" default="1000" doc="r1's sample budget"/>
+  <arg name="iterations_r2" default="1000" doc="r2's sample budget"/>
+  <arg name="extraction" default="astar" doc="astar | thesis"/>
+  <arg name="smooth" default="false" doc="shortcut-smooth both paths"/>
+  <arg name="visualize_growth" default="$(arg rviz)" doc="replay the trees growing (on when Rviz is open)"/>
+  <arg name="run_id" default="" doc="label of the run in results/runs.csv"/>
+  <arg name="results_dir" default="" doc="where runs.csv goes; empty: the package's results/"/>
+  <arg name="r1_x" default="3.0" doc="r1 start x (Prueba 1: 3.0)"/>
+  <arg name="r1_y" default="-2.0" doc="r1 start y (Prueba 1: -2.0)"/>
+  <arg name="r1_yaw" default="0.0" doc="r1 start heading, rad"/>
+  <arg name="r2_x" default="2.0" doc="r2 start x (Prueba 1: 2.0)"/>
+  <arg name="r2_y" default="3.0" doc="r2 start y (Prueba 1: 3.0)"/>
+  <arg name="r2_yaw" default="0.0" doc="r2 start heading, rad"/>
+  <arg name="goal_r1" default="-2.5 -0.5" doc="r1 goal 'X Y' (Prueba 1: -2.5 -0.5); empty: wait for a 2D Nav Goal"/>
+  <arg name="goal_r2" default="-0.5 -4.0" doc="r2 goal 'X Y' (Prueba 1: -0.5 -4.0); empty: wait for a 2D Nav Goal"/>
+
+  <include file="$(find path_planning)/launch/sim.launch">
+    <arg name="world" value="$(arg world)"/>
+    <arg name="gui" value="$(arg gui)"/>
+    <arg name="rtf" value="$(arg rtf)"/>
+    <arg name="r1_x" value="$(arg r1_x)"/>
+    <arg name="r1_y" value="$(arg r1_y)"/>
+    <arg name="r1_yaw" value="$(arg r1_yaw)"/>
+    <arg name="r2_x" value="$(arg r2_x)"/>
+    <arg name="r2_y" value="$(arg r2_y)"/>
+    <arg name="r2_yaw" value="$(arg r2_yaw)"/>
+  </include>
+
+  <include file="$(find path_planning)/launch/includes/planner.launch.xml">
+    <arg name="robot" value="r1"/>
+    <arg name="algorithm" value="$(arg algorithm_r1)"/>
+    <arg name="goal" value="$(arg goal_r1)"/>
+    <arg name="obstacles" value="$(arg obstacles_r1)"/>
+    <arg name="seed" value="$(arg seed_r1)"/>
+    <arg name="sigma" value="$(arg sigma_r1)"/>
+    <arg name="iterations" value="$(arg iterations_r1)"/>
+    <arg name="extraction" value="$(arg extraction)"/>
+    <arg name="smooth" value="$(arg smooth)"/>
+    <arg name="visualize_growth" value="$(arg visualize_growth)"/>
+    <arg name="run_id" value="$(arg run_id)"/>
+    <arg name="results_dir" value="$(arg results_dir)"/>
+  </include>
+  <include file="$(find path_planning)/launch/includes/planner.launch.xml">
+    <arg name="robot" value="r2"/>
+    <arg name="algorithm" value="$(arg algorithm_r2)"/>
+    <arg name="goal" value="$(arg goal_r2)"/>
+    <arg name="obstacles" value="$(arg obstacles_r2)"/>
+    <arg name="seed" value="$(arg seed_r2)"/>
+    <arg name="sigma" value="$(arg sigma_r2)"/>
+    <arg name="iterations" value="$(arg iterations_r2)"/>
+    <arg name="extraction" value="$(arg extraction)"/>
+    <arg name="smooth" value="$(arg smooth)"/>
+    <arg name="visualize_growth" value="$(arg visualize_growth)"/>
+    <arg name="run_id" value="$(arg run_id)"/>
+    <arg name="results_dir" value="$(arg results_dir)"/>
+  </include>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find path_planning)/rviz/path_planning.rviz"/>
+</launch>

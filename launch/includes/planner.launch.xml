@@ -1,0 +1,34 @@
+<launch>
+  <!-- One robot's planner node, in the robot's namespace. Included once per robot by bringup.launch. -->
+  <arg name="robot" doc="robot namespace, e.g. r1"/>
+  <arg name="algorithm" default="rrt" doc="rrt | prm"/>
+  <arg name="goal" default="" doc="goal 'X Y' in map, m; empty: wait for a 2D Nav Goal on /ROBOT/move_base_simple/goal"/>
+  <arg name="obstacles" default="prueba1" doc="virtual obstacle set of params/obstacles.yaml (prueba1, prueba2:4,1,7, prueba3, prueba3_prm_r1, ...)"/>
+  <arg name="seed" default="1" doc="planner seed (the same seed repeats the run exactly)"/>
+  <arg name="sigma" default="0.8" doc="RRT step length, m, [0.1, 0.9]"/>
+  <arg name="iterations" default="1000" doc="sample budget n"/>
+  <arg name="extraction" default="astar" doc="astar | thesis (greedy KD-tree walk)"/>
+  <arg name="smooth" default="false" doc="shortcut-smooth the extracted path (stays in free space)"/>
+  <arg name="visualize_growth" default="false" doc="replay the tree growing in Rviz (10 Hz, after planning)"/>
+  <arg name="run_id" default="" doc="label of this run in results/runs.csv"/>
+  <arg name="results_dir" default="" doc="where runs.csv goes; empty: the package's results/"/>
+
+  <group ns="$(arg robot)">
+    <node pkg="path_planning" type="planner_node" name="planner" output="screen">
+      <param name="robot" value="$(arg robot)"/>
+      <param name="algorithm" value="$(arg algorithm)"/>
+      <param name="goal" value="$(arg goal)"/>
+      <param name="obstacles" value="$(arg obstacles)"/>
+      <param name="seed" value="$(arg seed)"/>
+      <param name="sigma" value="$(arg sigma)"/>
+      <param name="iterations" value="$(arg iterations)"/>
+      <param name="extraction" value="$(arg extraction)"/>
+      <param name="smooth" value="$(arg smooth)"/>
+      <param name="visualize_growth" value="$(arg visualize_growth)"/>
+      <param name="run_id" value="$(arg run_id)"/>
+      <param name="results_dir" value="$(arg results_dir)"/>
+      <rosparam param="robots">[r1, r2]</rosparam>
+      <rosparam param="controller" command="load" file="$(find path_planning)/params/controller.yaml"/>
+    </node>
+  </group>
+</launch>

@@ -1,0 +1,322 @@
+"""The per-robot planner node: plan from where the robot is, show it in Rviz, drive it there.
+
+One process per robot namespace (``/r1``, ``/r2``): the thesis found that two robots in one process
+interfered. Everything it computes comes from :class:`path_planning.mission.Mission`; this node
+reads params, poses (tf ``map → rX/base_footprint``) and goals, and publishes markers, the path,
+``cmd_vel`` and the results.
+
+Topics (relative to the robot namespace): sub ``move_base_simple/goal`` (rviz 2D Nav Goal),
+``/rY/planner/reserved`` of every peer; pub ``planner/markers`` (MarkerArray), ``plan``
+(nav_msgs/Path, latched), ``planner/reserved`` (nav_msgs/Path: the remaining path, or the parked
+position), ``planner/result`` (std_msgs/String holding JSON, latched), ``cmd_vel``.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+import threading
+import time
+from typing import Dict, List, Optional
+
+import numpy as np
+import rospy
+import tf2_ros
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PoseStamped, Twist
+from nav_msgs.msg import Path
+from std_msgs.msg import String
+from visualization_msgs.msg import MarkerArray
+
+from path_planning.control import ControllerParams
+from path_planning.coordination import CoordinationParams, Peer
+from path_planning.metrics import append_csv
+from path_planning.mission import Mission, State
+from path_planning.params import ParamError, PlannerParams, load_params
+from path_planning.planners.result import PlanResult
+from path_planning.ros import markers as mk
+from path_planning.world import WorldError, build_world, package_root
+
+PLANNER_KEYS = ("algorithm", "iterations", "sigma", "seed", "clearance", "extraction", "smooth",
+                "neighbours", "region", "goal_bias", "goal_radius", "sample_clearance")
+
+
+class ConfigError(ValueError):
+    """A node parameter that cannot be used; the message names it and the fix."""
+
+
+def _yaw(q) -> float:
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+class PlannerNode:
+    def __init__(self):
+        ns = rospy.get_namespace().strip("/")
+        self.robot = rospy.get_param("~robot", ns or "r1")
+        self.frame = rospy.get_param("~frame_id", "map")
+        self.robots: List[str] = list(rospy.get_param("~robots", ["r1", "r2"]))
+        if self.robot not in self.robots:
+            self.robots.append(self.robot)
+        self.obstacles = str(rospy.get_param("~obstacles", "prueba1"))
+        self.visualize_growth = bool(rospy.get_param("~visualize_growth", False))
+        self.run_id = str(rospy.get_param("~run_id", "") or time.strftime("%Y%m%d-%H%M%S"))
+        results_dir = rospy.get_param("~results_dir", "") or os.path.join(package_root(), "results")
+        self.csv_path = os.path.join(results_dir, "runs.csv")
+        self.contacts_topic = rospy.get_param("~contacts_topic", "/sim/contacts")
+
+        self.params = self._planner_params()
+        world, oset = build_world(rospy.get_param("~world", "") or None, self.obstacles)
+        if oset.region is not None and self.params.region is None:
+            self.params = PlannerParams.from_dict({"region": list(oset.region)}, base=self.params)
+        self.world = world
+        ctrl = rospy.get_param("~controller", {}) or {}
+        try:
+            controller = ControllerParams.from_dict(ctrl) if ctrl else ControllerParams()
+        except ValueError as exc:
+            raise ConfigError(f"~controller: {exc}") from None
+        self.mission = Mission(self.robot, world, self.params, priority=self.robots.index(self.robot),
+                               controller=controller, coordination=CoordinationParams(),
+                               log=lambda s: rospy.loginfo(s))
+        self.rate_hz = controller.rate
+
+        self.goal_param = rospy.get_param("~goal", None)
+        if self.goal_param not in (None, "", []):
+            self.goal_param = self._parse_goal(self.goal_param)
+        else:
+            self.goal_param = None
+
+        self.tf_buffer = tf2_ros.Buffer(cache_time=rospy.Duration(10.0))
+        self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
+        self.pub_markers = rospy.Publisher("planner/markers", MarkerArray, queue_size=2, latch=True)
+        self.pub_plan = rospy.Publisher("plan", Path, queue_size=1, latch=True)
+        self.pub_reserved = rospy.Publisher("planner/reserved", Path, queue_size=1, latch=True)
+        self.pub_result = rospy.Publisher("planner/result", String, queue_size=1, latch=True)
+        self.pub_cmd = rospy.Publisher("cmd_vel", Twist, queue_size=1)
+        self.peer_paths: Dict[str, np.ndarray] = {}
+        self.contacts_at_start = None
+        self.contacts = 0
+        self._goal_lock = threading.Lock()
+        self._pending_goal = None
+        for other in self.robots:
+            if other != self.robot:
+                rospy.Subscriber(f"/{other}/planner/reserved", Path, self._on_peer_path, callback_args=other,
+                                 queue_size=1)
+        rospy.Subscriber("move_base_simple/goal", PoseStamped, self._on_goal, queue_size=1)
+        rospy.Subscriber(self.contacts_topic, DiagnosticArray, self._on_contacts, queue_size=10)
+        self._publish_world()
+        rospy.loginfo("%s %s: world %s + obstacles '%s' (%d boxes), priority %d of %s", self.robot,
+                      self.params.algorithm, os.path.basename(world.source), self.obstacles, len(world.boxes),
+                      self.robots.index(self.robot), self.robots)
+
+    # -- parameters --------------------------------------------------------------------------------------
+    def _planner_params(self) -> PlannerParams:
+        path = rospy.get_param("~params_file", "") or None
+        try:
+            base = load_params(path)
+            overrides = {k: rospy.get_param("~" + k) for k in PLANNER_KEYS if rospy.has_param("~" + k)}
+            if overrides.get("seed") in ("", "none", "None"):
+                overrides["seed"] = None
+            return base.with_overrides(**overrides)
+        except ParamError as exc:
+            raise ConfigError(str(exc)) from None
+
+    def _parse_goal(self, value) -> np.ndarray:
+        if isinstance(value, str):
+            value = [v for v in value.replace(",", " ").split() if v]
+        try:
+            g = np.array([float(v) for v in value], dtype=float)
+        except (TypeError, ValueError):
+            raise ConfigError(f"~goal={value!r} must be two numbers, e.g. [-2.5, -0.5]") from None
+        if g.shape != (2,) or not np.all(np.isfinite(g)):
+            raise ConfigError(f"~goal={value!r} must be two numbers, e.g. [-2.5, -0.5]")
+        return g
+
+    # -- callbacks -----------------------------------------------------------------------------------------
+    def _on_goal(self, msg: PoseStamped):
+        if msg.header.frame_id.strip("/") not in ("", self.frame):
+            rospy.logwarn("%s: goal in frame '%s' ignored: send it in '%s'", self.robot, msg.header.frame_id, self.frame)
+            return
+        with self._goal_lock:
+            self._pending_goal = np.array([msg.pose.position.x, msg.pose.position.y])
+
+    def _on_peer_path(self, msg: Path, name: str):
+        pts = np.array([[p.pose.position.x, p.pose.position.y] for p in msg.poses]).reshape(-1, 2)
+        self.peer_paths[name] = pts
+
+    def _on_contacts(self, msg: DiagnosticArray):
+        for st in msg.status:
+            if st.name.split("/")[-1] == self.robot or st.hardware_id == self.robot:
+                for kv in st.values:
+                    if kv.key in ("count", "contacts", "total"):
+                        try:
+                            total = int(kv.value)
+                        except ValueError:
+                            continue
+                        if self.contacts_at_start is None:
+                            self.contacts_at_start = total
+                        self.contacts = total - self.contacts_at_start
+
+    # -- poses ---------------------------------------------------------------------------------------------
+    def pose_of(self, robot: str) -> Optional[np.ndarray]:
+        try:
+            t = self.tf_buffer.lookup_transform(self.frame, f"{robot}/base_footprint", rospy.Time(0))
+        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
+            return None
+        tr = t.transform
+        return np.array([tr.translation.x, tr.translation.y, _yaw(tr.rotation)])
+
+    def wait_for_pose(self, timeout: float = 30.0) -> np.ndarray:
+        deadline = time.time() + timeout
+        while not rospy.is_shutdown() and time.time() < deadline:
+            pose = self.pose_of(self.robot)
+            if pose is not None and rospy.Time.now() != rospy.Time(0):
+                return pose
+            time.sleep(0.05)
+        raise RuntimeError(f"{self.robot}: no transform {self.frame} -> {self.robot}/base_footprint after "
+                           f"{timeout:.0f} s (is the simulator running?)")
+
+    # -- publishing ----------------------------------------------------------------------------------------
+    def _publish_world(self, extra=()):
+        arr = mk.marker_array(mk.world_markers(self.world, self.frame) + list(extra), self.frame)
+        self.pub_markers.publish(arr)
+
+    def _publish_plan(self, start, goal, result: PlanResult):
+        if self.visualize_growth and len(result.tree_nodes):
+            self._animate_growth(start, goal, result)
+        ms = mk.endpoint_markers(self.robot, start, goal, self.frame)
+        ms += mk.tree_markers(self.robot, result.tree_nodes, result.tree_edges, self.frame)
+        if result:
+            ms.append(mk.path_marker(self.robot, result.path, self.frame))
+        self._publish_world(ms)
+        path = Path()
+        path.header.frame_id = self.frame
+        path.header.stamp = rospy.Time.now()
+        for x, y in (result.path if result else []):
+            ps = PoseStamped()
+            ps.header.frame_id = self.frame
+            ps.pose.position.x, ps.pose.position.y = float(x), float(y)
+            ps.pose.orientation.w = 1.0
+            path.poses.append(ps)
+        self.pub_plan.publish(path)
+
+    def _animate_growth(self, start, goal, result: PlanResult, frames: int = 20, hz: float = 10.0):
+        """Replay the tree/roadmap growing, at most ``hz`` frames a second (after planning: the
+        measured planning time is untouched)."""
+        nodes, edges = result.tree_nodes, np.asarray(result.tree_edges, dtype=int).reshape(-1, 2)
+        n = len(nodes)
+        for k in np.unique(np.linspace(1, n, num=min(frames, n)).astype(int)):
+            if rospy.is_shutdown():
+                return
+            keep = edges[(edges < k).all(axis=1)] if len(edges) else edges
+            ms = mk.endpoint_markers(self.robot, start, goal, self.frame)
+            ms += mk.tree_markers(self.robot, nodes[:k], keep, self.frame)
+            self._publish_world(ms)
+            time.sleep(1.0 / hz)
+
+    def _publish_reserved(self, pose):
+        path = Path()
+        path.header.frame_id = self.frame
+        path.header.stamp = rospy.Time.now()
+        for x, y in self.mission.remaining(pose):
+            ps = PoseStamped()
+            ps.header.frame_id = self.frame
+            ps.pose.position.x, ps.pose.position.y = float(x), float(y)
+            ps.pose.orientation.w = 1.0
+            path.poses.append(ps)
+        self.pub_reserved.publish(path)
+
+    def _publish_result(self, final: bool):
+        rec = self.mission.record
+        if rec is None:
+            return
+        rec.contacts = self.contacts
+        rec.obstacles = self.obstacles
+        data = rec.to_dict()
+        data["final"] = final
+        data["warnings"] = list(self.mission.result.warnings) if self.mission.result else []
+        self.pub_result.publish(String(data=json.dumps(data)))
+        if final:
+            try:
+                append_csv(self.csv_path, [rec])
+            except OSError as exc:
+                rospy.logwarn("%s: cannot append to %s: %s", self.robot, self.csv_path, exc)
+
+    # -- main loop -----------------------------------------------------------------------------------------
+    def start_goal(self, goal, pose) -> None:
+        start = pose[:2]
+        rospy.loginfo("%s %s: planning (%.2f, %.2f) -> (%.2f, %.2f)", self.robot, self.params.algorithm,
+                      start[0], start[1], goal[0], goal[1])
+        result = self.mission.plan_to(goal, pose, run_id=self.run_id)
+        for w in result.warnings:
+            rospy.logwarn("%s %s: %s", self.robot, self.params.algorithm, w)
+        if result:
+            rospy.loginfo("%s %s", self.robot, result.summary())
+        else:
+            rospy.logerr("%s %s: goal (%.2f, %.2f) refused: %s", self.robot, self.params.algorithm,
+                         goal[0], goal[1], result.reason or result.status.value)
+        self._publish_plan(start, goal, result)
+        self._publish_result(final=not result)
+
+    def spin(self):
+        pose = self.wait_for_pose()
+        self._publish_reserved(pose)
+        if self.goal_param is not None:
+            self.start_goal(self.goal_param, pose)
+        rate = rospy.Rate(self.rate_hz)
+        dt = 1.0 / self.rate_hz
+        last_reserved = 0.0
+        was_driving = False
+        while not rospy.is_shutdown():
+            pose = self.pose_of(self.robot)
+            if pose is None:
+                rate.sleep()
+                continue
+            with self._goal_lock:
+                goal, self._pending_goal = self._pending_goal, None
+            if goal is not None:
+                self.start_goal(goal, pose)
+            peers = {}
+            for other in self.robots:
+                if other == self.robot:
+                    continue
+                opose = self.pose_of(other)
+                if opose is None:
+                    continue
+                rem = self.peer_paths.get(other, opose[:2].reshape(1, 2))
+                peers[other] = Peer(other, self.robots.index(other), opose, rem, parked=len(rem) <= 1)
+            u, w = self.mission.tick(pose, peers, dt)
+            driving = self.mission.state == State.DRIVING
+            if driving or was_driving:
+                cmd = Twist()
+                cmd.linear.x, cmd.angular.z = u, w
+                self.pub_cmd.publish(cmd)
+            if was_driving and self.mission.state == State.ARRIVED:
+                rec = self.mission.record
+                rospy.loginfo("%s: arrived at (%.2f, %.2f), goal error %.3f m, drove %.2f m in %.1f s (sim), "
+                              "%d contacts", self.robot, pose[0], pose[1], rec.goal_error, rec.driven_distance,
+                              rec.drive_time_s, self.contacts)
+                self._publish_result(final=True)
+                self._publish_reserved(pose)
+            now = time.time()
+            if driving and now - last_reserved > 0.2:
+                self._publish_reserved(pose)
+                last_reserved = now
+            was_driving = driving
+            rate.sleep()
+
+
+def main():
+    rospy.init_node("planner")
+    try:
+        node = PlannerNode()
+    except (ConfigError, WorldError, ParamError) as exc:
+        rospy.logfatal("%s planner: bad parameter: %s", rospy.get_namespace().strip("/") or "?", exc)
+        sys.exit(2)
+    try:
+        node.spin()
+    except rospy.ROSInterruptException:
+        pass
+    except RuntimeError as exc:
+        rospy.logfatal(str(exc))
+        sys.exit(1)
