@@ -20,6 +20,7 @@
   <arg name="iterations_r2" default="1000" doc="r2's sample budget"/>
   <arg name="extraction" default="astar" doc="astar | thesis"/>
   <arg name="smooth" default="false" doc="shortcut-smooth both paths"/>
+  <arg name="retries" default="2" doc="replanning attempts with the next seed after 'no path' (0: the thesis's single attempt)"/>
   <arg name="visualize_growth" default="$(arg rviz)" doc="replay the trees growing (on when Rviz is open)"/>
   <arg name="run_id" default="" doc="label of the run in results/runs.csv"/>
   <arg name="results_dir" default="" doc="where runs.csv goes; empty: the package's results/"/>
@@ -55,6 +56,7 @@
     <arg name="extraction" value="$(arg extraction)"/>
     <arg name="smooth" value="$(arg smooth)"/>
     <arg name="visualize_growth" value="$(arg visualize_growth)"/>
+    <arg name="retries" value="$(arg retries)"/>
     <arg name="run_id" value="$(arg run_id)"/>
     <arg name="results_dir" value="$(arg results_dir)"/>
   </include>
@@ -69,6 +71,7 @@
     <arg name="extraction" value="$(arg extraction)"/>
     <arg name="smooth" value="$(arg smooth)"/>
     <arg name="visualize_growth" value="$(arg visualize_growth)"/>
+    <arg name="retries" value="$(arg retries)"/>
     <arg name="run_id" value="$(arg run_id)"/>
     <arg name="results_dir" value="$(arg results_dir)"/>
   </include>

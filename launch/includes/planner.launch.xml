@@ -9,6 +9,7 @@
   <arg name="iterations" default="1000" doc="sample budget n"/>
   <arg name="extraction" default="astar" doc="astar | thesis (greedy KD-tree walk)"/>
   <arg name="smooth" default="false" doc="shortcut-smooth the extracted path (stays in free space)"/>
+  <arg name="retries" default="2" doc="on 'no path' after sampling, plan again with the next seed this many times (0: the thesis's single attempt)"/>
   <arg name="visualize_growth" default="false" doc="replay the tree growing in Rviz (10 Hz, after planning)"/>
   <arg name="run_id" default="" doc="label of this run in results/runs.csv"/>
   <arg name="results_dir" default="" doc="where runs.csv goes; empty: the package's results/"/>
@@ -25,6 +26,7 @@
       <param name="extraction" value="$(arg extraction)"/>
       <param name="smooth" value="$(arg smooth)"/>
       <param name="visualize_growth" value="$(arg visualize_growth)"/>
+      <param name="retries" value="$(arg retries)"/>
       <param name="run_id" value="$(arg run_id)"/>
       <param name="results_dir" value="$(arg results_dir)"/>
       <rosparam param="robots">[r1, r2]</rosparam>

@@ -39,6 +39,7 @@ class RunRecord:
     goal_error: float = float("nan")  # m, wheel axis to goal at the end
     contacts: int = 0                 # simulator contacts of this robot during the run
     replans: int = 0
+    attempts: int = 1                 # planning attempts for this goal (retries with the next seed)
     reason: str = ""
 
     @classmethod

@@ -15,7 +15,7 @@ from path_planning.coordination import Coordinator, CoordinationParams, Peer, pa
 from path_planning.metrics import RunRecord
 from path_planning.params import PlannerParams
 from path_planning.planners import plan
-from path_planning.planners.result import PlanResult
+from path_planning.planners.result import PlanResult, Status
 from path_planning.world import World
 
 
@@ -35,13 +35,14 @@ class Mission:
     def __init__(self, robot: str, world: World, params: PlannerParams, priority: int = 0,
                  controller: Optional[ControllerParams] = None,
                  coordination: Optional[CoordinationParams] = None,
-                 replan_after: float = 3.0, log: Callable[[str], None] = lambda s: None):
+                 replan_after: float = 3.0, retries: int = 0, log: Callable[[str], None] = lambda s: None):
         self.robot = robot
         self.world = world
         self.params = params
         self.controller = controller or ControllerParams()
         self.coordinator = Coordinator(robot, priority, coordination)
         self.replan_after = replan_after
+        self.retries = int(retries)
         self.log = log
         self.state = State.IDLE
         self.follower: Optional[PathFollower] = None
@@ -62,6 +63,15 @@ class Mission:
         self._plans += 1
         start = (float(pose[0]), float(pose[1]))
         result = plan(world, start, (float(goal[0]), float(goal[1])), params)
+        attempts = 1
+        while result.status == Status.NO_PATH and attempts <= self.retries and result.iterations > 0:
+            # A sampling planner that ran out of luck (not a query with no path): the next seed.
+            self.log(f"{self.robot} {params.algorithm}: {result.reason}; retrying with seed "
+                     f"{None if params.seed is None else params.seed + 1000 * attempts}")
+            if params.seed is not None:
+                params = replace(params, seed=self.params.seed + 1000 * attempts)
+            result = plan(world, start, (float(goal[0]), float(goal[1])), params)
+            attempts += 1
         replanning = self.record is not None and self.state == State.DRIVING and extra_obstacles
         if not replanning:
             self.record = RunRecord(run_id=run_id, robot=self.robot, algorithm=params.algorithm,
@@ -69,6 +79,7 @@ class Mission:
                                     iterations_budget=params.iterations, start_x=start[0], start_y=start[1],
                                     goal_x=float(goal[0]), goal_y=float(goal[1]))
             self._fill_plan_columns(result)
+            self.record.attempts = attempts
         else:
             self.record.replans += 1
         self.result = result

@@ -77,6 +77,7 @@ class PlannerNode:
             raise ConfigError(f"~controller: {exc}") from None
         self.mission = Mission(self.robot, world, self.params, priority=self.robots.index(self.robot),
                                controller=controller, coordination=CoordinationParams(),
+                               retries=int(rospy.get_param("~retries", 2)),
                                log=lambda s: rospy.loginfo(s))
         self.rate_hz = controller.rate
 
