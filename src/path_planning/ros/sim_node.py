@@ -1,0 +1,278 @@
+"""The simulator node: the ROS face of ``path_planning.sim`` (messages in, core calls, messages out).
+
+Publishes what a TurtleBot3 in Gazebo gives, per robot ``rX``: ``/rX/odom`` (wheel odometry,
+``rX/odom → rX/base_footprint``), ``/rX/scan`` (frame ``rX/base_scan``), ``/rX/joint_states``
+(the wheels, for robot_state_publisher), ``/rX/ground_truth`` (in ``map``) and tf
+``rX/odom → rX/base_footprint``; plus ``/clock`` and ``map → rX/odom``. The latter is *perfect
+localization*: ground truth composed with the inverse odometry, so ``map → rX/base_footprint`` is
+always the true pose (identity while odometry is exact, since odometry starts at the spawn pose).
+Subscribes ``/rX/cmd_vel`` (saturated to the Burger's limits; the robot stops after ``cmd_timeout``
+without one) and ``/rX/initialpose`` (rviz's 2D Pose Estimate teleports the robot). Service
+``~reset`` (std_srvs/Empty) puts every robot back at its spawn pose. Contacts: ``~contacts``
+(diagnostic_msgs/DiagnosticArray, latched, one status per robot with its running count).
+"""
+from __future__ import annotations
+
+import math
+import queue
+import sys
+import threading
+import time
+from typing import Dict, Tuple
+
+import rospy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import PoseWithCovarianceStamped, TransformStamped, Twist
+from nav_msgs.msg import Odometry
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState, LaserScan
+from std_srvs.srv import Empty, EmptyResponse
+from tf2_msgs.msg import TFMessage
+
+from path_planning.sim.params import SimError, SimParams, resolve_paths, robots_to_list
+from path_planning.sim.robot import LEFT_JOINT, RIGHT_JOINT, Pose2D
+from path_planning.world import WorldError
+
+ODOM_COVARIANCE = [1e-3, 0, 0, 0, 0, 0,
+                   0, 1e-3, 0, 0, 0, 0,
+                   0, 0, 1e6, 0, 0, 0,
+                   0, 0, 0, 1e6, 0, 0,
+                   0, 0, 0, 0, 1e6, 0,
+                   0, 0, 0, 0, 0, 1e-3]
+
+
+def yaw_to_quaternion(yaw: float, q) -> None:
+    q.x, q.y, q.z, q.w = 0.0, 0.0, math.sin(yaw / 2.0), math.cos(yaw / 2.0)
+
+
+def quaternion_to_yaw(q) -> float:
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def read_params() -> SimParams:
+    """The node's private parameters as a typed SimParams (unknown keys fail)."""
+    raw = rospy.get_param("~", {})
+    return resolve_paths(SimParams.from_dict(raw))
+
+
+class _RobotIO:
+    """Preallocated messages and publishers of one robot (messages are reused: rospy serializes
+    synchronously in publish())."""
+
+    def __init__(self, name: str, params: SimParams, lidar):
+        self.name = name
+        self.odom_frame = f"{name}/odom"
+        self.base_frame = f"{name}/base_footprint"
+        self.odom_pub = rospy.Publisher(f"/{name}/odom", Odometry, queue_size=10)
+        self.truth_pub = rospy.Publisher(f"/{name}/ground_truth", Odometry, queue_size=10)
+        self.joints_pub = rospy.Publisher(f"/{name}/joint_states", JointState, queue_size=10)
+        self.scan_pub = rospy.Publisher(f"/{name}/scan", LaserScan, queue_size=5)
+        self.odom = Odometry()
+        self.odom.header.frame_id = self.odom_frame
+        self.odom.child_frame_id = self.base_frame
+        self.odom.pose.covariance = ODOM_COVARIANCE
+        self.odom.twist.covariance = ODOM_COVARIANCE
+        self.truth = Odometry()
+        self.truth.header.frame_id = params.map_frame
+        self.truth.child_frame_id = self.base_frame
+        self.joints = JointState()
+        self.joints.name = [LEFT_JOINT, RIGHT_JOINT]
+        self.scan = LaserScan()
+        self.scan.header.frame_id = f"{name}/base_scan"
+        self.scan.angle_min = lidar.angle_min
+        self.scan.angle_max = lidar.angle_max
+        self.scan.angle_increment = lidar.increment
+        self.scan.scan_time = 1.0 / params.lidar_rate
+        self.scan.range_min = lidar.range_min
+        self.scan.range_max = lidar.range_max
+        self.tf_odom = TransformStamped()
+        self.tf_odom.header.frame_id = self.odom_frame
+        self.tf_odom.child_frame_id = self.base_frame
+        self.tf_map = TransformStamped()
+        self.tf_map.header.frame_id = params.map_frame
+        self.tf_map.child_frame_id = self.odom_frame
+
+
+class SimNode:
+    """Runs the simulator loop in the calling thread; ROS callbacks only queue data for it."""
+
+    def __init__(self, params: SimParams, sim):
+        self.params = params
+        self.sim = sim
+        self._lock = threading.Lock()
+        self._commands: Dict[str, Tuple[float, float]] = {}
+        self._requests: "queue.Queue" = queue.Queue()
+        self.clock_pub = rospy.Publisher("/clock", Clock, queue_size=10)
+        self.tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=100)
+        self.contacts_pub = rospy.Publisher("~contacts", DiagnosticArray, queue_size=10, latch=True)
+        self.io = {n: _RobotIO(n, params, sim.lidar) for n in sim.robot_names}
+        for n in sim.robot_names:
+            rospy.Subscriber(f"/{n}/cmd_vel", Twist, self._on_cmd_vel, callback_args=n, queue_size=1)
+            rospy.Subscriber(f"/{n}/initialpose", PoseWithCovarianceStamped, self._on_initialpose,
+                             callback_args=n, queue_size=1)
+        self.reset_srv = rospy.Service("~reset", Empty, self._on_reset)
+        self._clock = Clock()
+        self.steps = 0
+        self._last_touching: Dict[str, frozenset] = {}
+        self._publish_contacts(None, 0.0)
+        rospy.loginfo("sim: %d robot(s) %s in %s (%d walls), rtf %s, physics %.0f Hz, odom %.0f Hz, "
+                      "lidar %.0f Hz; map -> rX/odom is perfect localization",
+                      len(sim.robot_names), robots_to_list(params.robots), sim.world.source,
+                      len(sim.world.walls), params.rtf or "max", params.physics_rate, params.odom_rate,
+                      params.lidar_rate)
+
+    # --- callbacks (other threads): hand data over -------------------------------------------
+
+    def _on_cmd_vel(self, msg: Twist, name: str) -> None:
+        with self._lock:
+            self._commands[name] = (msg.linear.x, msg.angular.z)
+
+    def _on_initialpose(self, msg: PoseWithCovarianceStamped, name: str) -> None:
+        frame = msg.header.frame_id.lstrip("/")
+        if frame not in ("", self.params.map_frame):
+            rospy.logwarn("%s: initialpose in frame '%s' ignored: give it in '%s'", name, frame,
+                          self.params.map_frame)
+            return
+        p = msg.pose.pose
+        self._requests.put(("teleport", name, Pose2D(p.position.x, p.position.y, quaternion_to_yaw(p.orientation)), None))
+
+    def _on_reset(self, _req):
+        done = threading.Event()
+        self._requests.put(("reset", None, None, done))
+        if not done.wait(10.0):
+            rospy.logwarn("sim: reset not done within 10 s")
+        return EmptyResponse()
+
+    # --- main loop --------------------------------------------------------------------------
+
+    def _handle_requests(self) -> None:
+        while True:
+            try:
+                kind, name, pose, done = self._requests.get_nowait()
+            except queue.Empty:
+                return
+            if kind == "teleport":
+                try:
+                    self.sim.teleport(name, pose)
+                    with self._lock:
+                        self._commands.pop(name, None)
+                    rospy.loginfo("%s: teleported to (%.3f, %.3f, %.3f)", name, pose.x, pose.y, pose.yaw)
+                except SimError as exc:
+                    rospy.logwarn("%s: teleport refused: %s", name, exc)
+            elif kind == "reset":
+                self.sim.reset()
+                with self._lock:
+                    self._commands.clear()
+                self._publish_contacts(None, self.sim.time)
+                rospy.loginfo("sim: reset, every robot back at its spawn pose")
+                done.set()
+
+    def spin(self) -> None:
+        p = self.params
+        wall0, sim0 = time.perf_counter(), self.sim.time
+        while not rospy.is_shutdown():
+            self._handle_requests()
+            with self._lock:
+                commands, self._commands = self._commands, {}
+            state = self.sim.step(commands)
+            self.steps += 1
+            self.publish(state)
+            if p.rtf > 0:
+                ahead = (wall0 + (state.time - sim0) / p.rtf) - time.perf_counter()
+                if ahead > 0:
+                    time.sleep(ahead)
+                elif ahead < -0.2:  # cannot keep up: run as fast as possible, do not burst later
+                    wall0, sim0 = time.perf_counter(), state.time
+
+    def publish(self, state) -> None:
+        t = state.time
+        stamp = rospy.Time.from_sec(t)
+        self._clock.clock = stamp  # first at one control period: never time 0
+        self.clock_pub.publish(self._clock)
+        if state.odom_tick:
+            transforms = []
+            for r in state.robots:
+                transforms.extend(self._publish_odom(r, stamp))
+            self.tf_pub.publish(TFMessage(transforms))
+        if state.scan_tick:
+            for r in state.robots:
+                io = self.io[r.name]
+                io.scan.header.stamp = stamp
+                io.scan.ranges = r.scan.tolist()
+                io.scan_pub.publish(io.scan)
+        if any(r.new_contacts for r in state.robots) or self._contacts_ended(state):
+            self._publish_contacts(state, t)
+
+    def _publish_odom(self, r, stamp):
+        io = self.io[r.name]
+        o, g = r.odom, r.truth
+        m = io.odom
+        m.header.stamp = stamp
+        m.pose.pose.position.x, m.pose.pose.position.y = o.pose.x, o.pose.y
+        yaw_to_quaternion(o.pose.yaw, m.pose.pose.orientation)
+        m.twist.twist.linear.x, m.twist.twist.angular.z = o.v, o.w
+        io.odom_pub.publish(m)
+        m = io.truth
+        m.header.stamp = stamp
+        m.pose.pose.position.x, m.pose.pose.position.y, m.pose.pose.position.z = g.pose.x, g.pose.y, g.z
+        yaw_to_quaternion(g.pose.yaw, m.pose.pose.orientation)
+        m.twist.twist.linear.x, m.twist.twist.angular.z = g.v, g.w
+        io.truth_pub.publish(m)
+        j = io.joints
+        j.header.stamp = stamp
+        j.position = list(o.wheel_angles)
+        j.velocity = list(o.wheel_speeds)
+        io.joints_pub.publish(j)
+        tf = io.tf_odom
+        tf.header.stamp = stamp
+        tf.transform.translation.x, tf.transform.translation.y = o.pose.x, o.pose.y
+        yaw_to_quaternion(o.pose.yaw, tf.transform.rotation)
+        corr = g.pose.compose(o.pose.inverse())  # perfect localization: map -> odom
+        tm = io.tf_map
+        tm.header.stamp = stamp
+        tm.transform.translation.x, tm.transform.translation.y = corr.x, corr.y
+        yaw_to_quaternion(corr.yaw, tm.transform.rotation)
+        return [tm, tf]
+
+    # --- contacts ---------------------------------------------------------------------------
+
+    def _contacts_ended(self, state) -> bool:
+        return any(self._last_touching.get(r.name, frozenset()) - r.contacts for r in state.robots)
+
+    def _publish_contacts(self, state, t: float) -> None:
+        msg = DiagnosticArray()
+        msg.header.stamp = rospy.Time.from_sec(t)
+        touching = {}
+        for name in self.sim.robot_names:
+            r = state.robot(name) if state is not None else None
+            contacts = r.contacts if r is not None else frozenset()
+            count = r.contact_count if r is not None else 0
+            touching[name] = contacts
+            listed = ", ".join(sorted(str(c) for c in contacts))
+            st = DiagnosticStatus(level=DiagnosticStatus.WARN if contacts else DiagnosticStatus.OK,
+                                  name=name, hardware_id=name,
+                                  message=f"touching {listed}" if contacts else "no contact")
+            st.values = [KeyValue("count", str(count)), KeyValue("touching", listed)]
+            msg.status.append(st)
+            for c in (r.new_contacts if r is not None else ()):
+                rospy.logwarn("%s: contact with %s %s at t=%.2f s (%d so far)", name, c.kind, c.name, t, count)
+        self._last_touching = touching
+        self.contacts_pub.publish(msg)
+
+
+def main(argv=None) -> None:
+    rospy.init_node("sim", argv=argv)
+    try:
+        params = read_params()
+        from path_planning.sim.simulator import Simulator  # pybullet loads here
+        sim = Simulator(params)
+    except (WorldError, SimError) as exc:
+        rospy.logfatal("sim: %s", exc)
+        sys.exit(1)
+    except ImportError as exc:
+        rospy.logfatal("sim: %s (pybullet comes with the package's venv: make setup; source env.sh)", exc)
+        sys.exit(1)
+    try:
+        SimNode(params, sim).spin()
+    finally:
+        sim.close()

@@ -1,0 +1,182 @@
+"""Typed simulator parameters: launch args → rosparam → ``SimParams.from_dict`` → the core.
+
+A misspelt key or a value of the wrong type fails at start-up with a message naming it.
+"""
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass, fields, replace
+from typing import Any, Mapping, Optional, Sequence, Tuple
+
+
+class SimError(ValueError):
+    """Base of the simulator's errors; the message names the file, robot or parameter."""
+
+
+class ParamError(SimError):
+    """A parameter that is unknown, of the wrong type or out of range."""
+
+
+class SpawnError(SimError):
+    """A robot whose spawn (or teleport) pose overlaps a wall or another robot."""
+
+
+_NAME_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
+
+
+@dataclass(frozen=True)
+class RobotSpec:
+    """One robot: its name (namespace and tf prefix) and spawn pose in the world frame."""
+
+    name: str
+    x: float = 0.0    # m
+    y: float = 0.0    # m
+    yaw: float = 0.0  # rad, counter-clockwise from +x
+
+
+DEFAULT_ROBOTS = (RobotSpec("r1", 0.0, 0.0, 0.0), RobotSpec("r2", 2.11, 2.44, 0.0))  # the thesis launch
+
+
+@dataclass(frozen=True)
+class SimParams:
+    """Everything the simulator and its node need. Units in the comments."""
+
+    world: str = ""                       # SDF .world file ("" = the package's worlds/mundo.world)
+    urdf: str = ""                        # robot URDF ("" = the package's urdf/turtlebot3_burger.urdf)
+    robots: Tuple[RobotSpec, ...] = DEFAULT_ROBOTS
+    seed: int = 0                         # seeds the sensor and odometry noise
+    rtf: float = 1.0                      # real-time factor the node paces to; 0 = as fast as possible
+    gui: bool = False                     # open the pybullet window instead of DIRECT mode
+    physics_rate: float = 240.0           # Hz, physics steps per simulated second
+    solver_iterations: int = 20           # pybullet constraint solver iterations per step
+    odom_rate: float = 30.0               # Hz: odometry, ground truth, joint states, tf
+    lidar_rate: float = 5.0               # Hz: LDS-01 scans
+    step_rate: float = 120.0              # Hz: control periods (step() calls, /clock); physics_rate/step_rate
+                                          #   physics steps each, rounded
+    lidar_beams: int = 360                # beams per scan, 360/beams degrees apart, beam 0 forward
+    lidar_range_min: float = 0.12         # m
+    lidar_range_max: float = 3.5          # m; nothing within range reads inf
+    lidar_noise: float = 0.0              # m, std of Gaussian noise on each hit
+    odom_noise: float = 0.0               # std of the relative error of each wheel increment (slip)
+    max_linear: float = 0.22              # m/s, the Burger's limit; commands are saturated to it
+    max_angular: float = 2.84             # rad/s
+    cmd_timeout: float = 0.5              # s of sim time without a command before the robot stops
+    wheel_torque: float = 1.0             # N m, the wheel motors' torque limit (Dynamixel XL430 stall)
+    wheel_friction: float = 1.0           # tyre-floor friction coefficient
+    map_frame: str = "map"                # the shared world frame (ROS layer only)
+
+    def __post_init__(self):
+        for name in ("physics_rate", "odom_rate", "lidar_rate", "step_rate", "lidar_range_min",
+                     "lidar_range_max", "max_linear", "max_angular", "cmd_timeout", "wheel_torque"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v > 0):
+                raise ParamError(f"parameter '{name}' must be a positive number, got {v!r}")
+        for name in ("rtf", "lidar_noise", "odom_noise", "wheel_friction"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v >= 0):
+                raise ParamError(f"parameter '{name}' must be a number >= 0, got {v!r}")
+        if self.lidar_range_min >= self.lidar_range_max:
+            raise ParamError(f"lidar_range_min {self.lidar_range_min} must be below lidar_range_max {self.lidar_range_max}")
+        if self.lidar_beams < 1:
+            raise ParamError(f"parameter 'lidar_beams' must be >= 1, got {self.lidar_beams}")
+        if self.solver_iterations < 1:
+            raise ParamError(f"parameter 'solver_iterations' must be >= 1, got {self.solver_iterations}")
+        for rate in ("odom_rate", "lidar_rate", "step_rate"):
+            if getattr(self, rate) > self.physics_rate:
+                raise ParamError(f"parameter '{rate}' {getattr(self, rate)} Hz exceeds physics_rate {self.physics_rate} Hz")
+        if not self.robots:
+            raise ParamError("parameter 'robots' is empty: give at least one {name, x, y, yaw}")
+        seen = set()
+        for r in self.robots:
+            if not _NAME_RE.match(r.name):
+                raise ParamError(f"robot name '{r.name}' must be a ROS name: a letter, then letters, digits or _")
+            if r.name in seen:
+                raise ParamError(f"robot name '{r.name}' appears twice in 'robots'")
+            if not all(math.isfinite(v) for v in (r.x, r.y, r.yaw)):
+                raise ParamError(f"robot '{r.name}' spawn pose ({r.x}, {r.y}, {r.yaw}) is not finite")
+            seen.add(r.name)
+
+    @property
+    def dt(self) -> float:
+        """Physics step, s."""
+        return 1.0 / self.physics_rate
+
+    def with_(self, **changes) -> "SimParams":
+        return replace(self, **changes)
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> "SimParams":
+        """Build from a flat mapping (the node's private rosparams). Unknown keys raise ParamError."""
+        known = {f.name: f for f in fields(cls)}
+        unknown = sorted(set(d) - set(known))
+        if unknown:
+            raise ParamError(f"unknown parameter(s) {', '.join(unknown)}; known: {', '.join(sorted(known))}")
+        kwargs = {}
+        defaults = cls()
+        for key, value in d.items():
+            if key == "robots":
+                kwargs[key] = parse_robots(value)
+                continue
+            kwargs[key] = _coerce(key, value, type(getattr(defaults, key)))
+        return cls(**kwargs)
+
+
+def _coerce(key: str, value: Any, typ: type) -> Any:
+    if typ is bool:
+        if isinstance(value, bool):
+            return value
+        if isinstance(value, str) and value.lower() in ("true", "false"):
+            return value.lower() == "true"
+        raise ParamError(f"parameter '{key}' must be true or false, got {value!r}")
+    if typ is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ParamError(f"parameter '{key}' must be an integer, got {value!r}")
+        return value
+    if typ is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ParamError(f"parameter '{key}' must be a number, got {value!r}")
+        return float(value)
+    if typ is str:
+        if not isinstance(value, str):
+            raise ParamError(f"parameter '{key}' must be a string, got {value!r}")
+        return value
+    raise ParamError(f"parameter '{key}' has an unsupported type")  # pragma: no cover
+
+
+def parse_robots(value: Any) -> Tuple[RobotSpec, ...]:
+    """``[{name: r1, x: 0, y: 0, yaw: 0}, ...]`` → RobotSpecs (x, y, yaw default to 0)."""
+    if not isinstance(value, Sequence) or isinstance(value, str):
+        raise ParamError(f"parameter 'robots' must be a list of {{name, x, y, yaw}}, got {value!r}")
+    out = []
+    for i, item in enumerate(value):
+        if not isinstance(item, Mapping) or "name" not in item:
+            raise ParamError(f"robots[{i}] must be a mapping with a 'name' (and x, y, yaw), got {item!r}")
+        extra = sorted(set(item) - {"name", "x", "y", "yaw"})
+        if extra:
+            raise ParamError(f"robots[{i}] ('{item['name']}'): unknown key(s) {', '.join(map(str, extra))}; use name, x, y, yaw")
+        vals = {}
+        for k in ("x", "y", "yaw"):
+            v = item.get(k, 0.0)
+            if isinstance(v, bool) or not isinstance(v, (int, float)):
+                raise ParamError(f"robots[{i}] ('{item['name']}'): {k} must be a number, got {v!r}")
+            vals[k] = float(v)
+        out.append(RobotSpec(name=str(item["name"]), **vals))
+    return tuple(out)
+
+
+def robots_to_list(robots: Sequence[RobotSpec]) -> list:
+    """The inverse of ``parse_robots`` (for rosparam and logs)."""
+    return [{"name": r.name, "x": r.x, "y": r.y, "yaw": r.yaw} for r in robots]
+
+
+def resolve_paths(params: SimParams, package_root: Optional[str] = None) -> SimParams:
+    """Fill empty ``world``/``urdf`` with the package's defaults."""
+    import os
+
+    from path_planning.world import package_root as _root
+
+    root = package_root or _root()
+    world = params.world or os.path.join(root, "worlds", "mundo.world")
+    urdf = params.urdf or os.path.join(root, "urdf", "turtlebot3_burger.urdf")
+    return replace(params, world=world, urdf=urdf)

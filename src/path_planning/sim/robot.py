@@ -1,0 +1,194 @@
+"""The differential-drive robot as the simulator needs it: geometry read from the URDF, wheel
+kinematics, and wheel odometry integrated from the wheel joint angles.
+
+Odometry follows the usual encoder model (Siegwart & Nourbakhsh, Introduction to Autonomous Mobile
+Robots, §5.2.4): each wheel's increment r·Δφ, optionally scaled by (1 + ε) with ε ~ N(0, σ) to model
+slip, integrated along the arc it describes.
+"""
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from typing import Optional, Tuple
+
+import numpy as np
+
+from path_planning.sim.params import SimError
+
+LEFT_JOINT = "wheel_left_joint"
+RIGHT_JOINT = "wheel_right_joint"
+SCAN_LINK = "base_scan"
+ROOT_LINK = "base_footprint"
+
+
+@dataclass(frozen=True)
+class Pose2D:
+    """A planar pose: x, y in m, yaw in rad (wrapped to (-π, π])."""
+
+    x: float
+    y: float
+    yaw: float
+
+    def compose(self, other: "Pose2D") -> "Pose2D":
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        return Pose2D(self.x + c * other.x - s * other.y, self.y + s * other.x + c * other.y,
+                      wrap(self.yaw + other.yaw))
+
+    def inverse(self) -> "Pose2D":
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        return Pose2D(-c * self.x - s * self.y, s * self.x - c * self.y, wrap(-self.yaw))
+
+
+def wrap(a: float) -> float:
+    return math.atan2(math.sin(a), math.cos(a))
+
+
+@dataclass(frozen=True)
+class RobotGeometry:
+    """What the simulator reads from the URDF."""
+
+    wheel_radius: float       # m
+    wheel_separation: float   # m, between the wheel contact centres
+    scan_offset: Tuple[float, float, float]  # base_scan origin in base_footprint, m
+
+    def wheel_speeds(self, v: float, w: float) -> Tuple[float, float]:
+        """(left, right) wheel angular speeds, rad/s, for body speeds v (m/s) and w (rad/s)."""
+        half = self.wheel_separation / 2.0
+        return (v - w * half) / self.wheel_radius, (v + w * half) / self.wheel_radius
+
+    def body_speeds(self, wl: float, wr: float) -> Tuple[float, float]:
+        """(v, w) from wheel angular speeds."""
+        r = self.wheel_radius
+        return r * (wl + wr) / 2.0, r * (wr - wl) / self.wheel_separation
+
+
+def _origin(el: ET.Element, where: str) -> Tuple[np.ndarray, np.ndarray]:
+    o = el.find("origin")
+    if o is None:
+        return np.zeros(3), np.zeros(3)
+    try:
+        xyz = np.array([float(v) for v in o.get("xyz", "0 0 0").split()])
+        rpy = np.array([float(v) for v in o.get("rpy", "0 0 0").split()])
+    except ValueError:
+        raise SimError(f"{where}: <origin> is not numeric") from None
+    return xyz, rpy
+
+
+def read_geometry(urdf_path: str) -> RobotGeometry:
+    """Wheel radius and separation and the scanner offset, from the URDF's joints and links."""
+    if not os.path.isfile(urdf_path):
+        raise SimError(f"robot URDF not found: {urdf_path}")
+    try:
+        root = ET.parse(urdf_path).getroot()
+    except ET.ParseError as exc:
+        raise SimError(f"{urdf_path}: malformed XML: {exc}") from None
+    joints = {j.get("name"): j for j in root.findall("joint")}
+    links = {ln.get("name"): ln for ln in root.findall("link")}
+    for name in (LEFT_JOINT, RIGHT_JOINT):
+        if name not in joints or joints[name].get("type") != "continuous":
+            raise SimError(f"{urdf_path}: needs a continuous joint '{name}'")
+    wl = links.get(joints[LEFT_JOINT].find("child").get("link"))
+    cyl = wl.find("collision/geometry/cylinder") if wl is not None else None
+    if cyl is None:
+        raise SimError(f"{urdf_path}: the left wheel link needs a cylinder collision")
+    radius = float(cyl.get("radius"))
+    yl = _origin(joints[LEFT_JOINT], urdf_path)[0][1]
+    yr = _origin(joints[RIGHT_JOINT], urdf_path)[0][1]
+
+    # Chain of fixed joints from base_footprint to base_scan (translations only; rpy must be zero).
+    parent_of = {j.find("child").get("link"): j for j in joints.values()}
+    offset = np.zeros(3)
+    link = SCAN_LINK
+    while link != ROOT_LINK:
+        j = parent_of.get(link)
+        if j is None:
+            raise SimError(f"{urdf_path}: no joint chain from '{ROOT_LINK}' to '{SCAN_LINK}'")
+        xyz, rpy = _origin(j, urdf_path)
+        if np.any(np.abs(rpy) > 1e-9):
+            raise SimError(f"{urdf_path}: joint '{j.get('name')}' on the scanner chain must not rotate")
+        offset += xyz
+        link = j.find("parent").get("link")
+    return RobotGeometry(wheel_radius=radius, wheel_separation=abs(yl - yr),
+                         scan_offset=(float(offset[0]), float(offset[1]), float(offset[2])))
+
+
+def urdf_for_pybullet(urdf_path: str) -> str:
+    """A copy of the URDF prepared for pybullet's URDF_MERGE_FIXED_LINKS; returns its temp path.
+
+    * Links without ``<inertial>`` (frames such as base_footprint) get a negligible mass: pybullet
+      would give each 1 kg.
+    * pybullet 3.2.7's merge keeps each merged link's frame offset but drops its inertial origin,
+      which would put base_link's mass 3 cm forward, over the axle. So an offset inertial moves to a
+      new child link fixed at that origin, with the inertial at the child's own origin.
+    """
+    tree = ET.parse(urdf_path)
+    robot = tree.getroot()
+    for link in list(robot.findall("link")):
+        inertial = link.find("inertial")
+        if inertial is None:
+            inertial = ET.SubElement(link, "inertial")
+            ET.SubElement(inertial, "mass", value="1e-5")
+            ET.SubElement(inertial, "inertia", ixx="1e-9", ixy="0", ixz="0", iyy="1e-9", iyz="0", izz="1e-9")
+            continue
+        origin = inertial.find("origin")
+        if origin is None:
+            continue
+        xyz, rpy = origin.get("xyz", "0 0 0"), origin.get("rpy", "0 0 0")
+        if all(float(v) == 0.0 for v in (xyz + " " + rpy).split()):
+            continue
+        name = link.get("name")
+        link.remove(inertial)
+        inertial.remove(origin)
+        mass_link = ET.SubElement(robot, "link", name=f"{name}__inertia")
+        mass_link.append(inertial)
+        joint = ET.SubElement(robot, "joint", name=f"{name}__inertia_joint", type="fixed")
+        ET.SubElement(joint, "parent", link=name)
+        ET.SubElement(joint, "child", link=f"{name}__inertia")
+        ET.SubElement(joint, "origin", xyz=xyz, rpy=rpy)
+        placeholder = ET.SubElement(link, "inertial")
+        ET.SubElement(placeholder, "mass", value="1e-5")
+        ET.SubElement(placeholder, "inertia", ixx="1e-9", ixy="0", ixz="0", iyy="1e-9", iyz="0", izz="1e-9")
+    fd, path = tempfile.mkstemp(prefix="burger_", suffix=".urdf")
+    with os.fdopen(fd, "wb") as f:
+        tree.write(f)
+    return path
+
+
+class WheelOdometry:
+    """Dead reckoning from wheel joint angles, with optional multiplicative slip noise."""
+
+    def __init__(self, geometry: RobotGeometry, pose: Pose2D, wheel_angles: Tuple[float, float],
+                 noise: float = 0.0, rng: Optional[np.random.Generator] = None):
+        self.geometry = geometry
+        self.noise = noise
+        self.rng = rng if rng is not None else np.random.default_rng(0)
+        self.reset(pose, wheel_angles)
+
+    def reset(self, pose: Pose2D, wheel_angles: Tuple[float, float]) -> None:
+        self.x, self.y, self.yaw = pose.x, pose.y, pose.yaw
+        self.last = tuple(wheel_angles)
+
+    @property
+    def pose(self) -> Pose2D:
+        return Pose2D(self.x, self.y, wrap(self.yaw))
+
+    def update(self, wheel_angles: Tuple[float, float]) -> Pose2D:
+        """Integrate the wheel increments since the last call."""
+        r, b = self.geometry.wheel_radius, self.geometry.wheel_separation
+        dl = r * (wheel_angles[0] - self.last[0])
+        dr = r * (wheel_angles[1] - self.last[1])
+        self.last = tuple(wheel_angles)
+        if self.noise > 0.0:
+            el, er = self.rng.normal(0.0, self.noise, 2)
+            dl, dr = dl * (1.0 + el), dr * (1.0 + er)
+        ds, dth = (dl + dr) / 2.0, (dr - dl) / b
+        # exact arc integration: chord length 2·ds/dθ·sin(dθ/2) along the mid heading
+        chord = ds if abs(dth) < 1e-9 else 2.0 * ds / dth * math.sin(dth / 2.0)
+        mid = self.yaw + dth / 2.0
+        self.x += chord * math.cos(mid)
+        self.y += chord * math.sin(mid)
+        self.yaw = wrap(self.yaw + dth)
+        return self.pose

@@ -1,0 +1,498 @@
+"""The pybullet world: static wall boxes from the ``.world`` file and N TurtleBot3 Burgers driven
+through velocity motors on their wheel joints.
+
+``Simulator.step(commands)`` advances one physics step and returns a ``SimState``: per robot the
+wheel odometry, the ground truth and the joint states at ``odom_rate``, a lidar scan at
+``lidar_rate``, and the contacts with walls and other robots at every step. Walls stop robots by
+contact forces (the motors are torque-limited); nothing is ever teleported except on an explicit
+``teleport``/``reset``. Deterministic: the same parameters, seed and commands give the same states.
+pybullet runs in DIRECT mode (or GUI) on a client of its own, so several simulators can coexist.
+"""
+from __future__ import annotations
+
+import contextlib
+import math
+import os
+import sys
+from dataclasses import dataclass
+from typing import Dict, FrozenSet, List, Mapping, Optional, Sequence, Tuple
+
+import numpy as np
+
+import pybullet as pb
+
+from path_planning.sim.lidar import LidarModel
+from path_planning.sim.params import RobotSpec, SimError, SimParams, SpawnError
+from path_planning.sim.robot import (LEFT_JOINT, RIGHT_JOINT, Pose2D, RobotGeometry, WheelOdometry,
+                                     read_geometry, urdf_for_pybullet, wrap)
+from path_planning.world import World, load_world
+
+# fixed links merged into their parents (2 moving links per robot instead of 7: twice as fast);
+# implicit cylinders (not convex hulls) for wheels that roll round
+_URDF_FLAGS = pb.URDF_MERGE_FIXED_LINKS | pb.URDF_USE_INERTIA_FROM_FILE | pb.URDF_USE_IMPLICIT_CYLINDER
+SPAWN_TOLERANCE = 1e-3  # m of penetration tolerated at spawn (numerical contact slop)
+
+
+@dataclass(frozen=True)
+class Contact:
+    """Something a robot touches: ``kind`` is "wall" or "robot", ``name`` the wall or robot name."""
+
+    kind: str
+    name: str
+
+    def __str__(self) -> str:
+        return f"{self.kind}:{self.name}"
+
+
+@dataclass(frozen=True)
+class OdomSample:
+    """Wheel odometry: pose in the robot's odom frame (which starts at its spawn pose in the world),
+    body speeds from the wheel speeds, and the wheel joint states."""
+
+    pose: Pose2D
+    v: float                          # m/s
+    w: float                          # rad/s
+    wheel_angles: Tuple[float, float]  # rad (left, right)
+    wheel_speeds: Tuple[float, float]  # rad/s
+
+
+@dataclass(frozen=True)
+class TruthSample:
+    """Ground truth in the world frame; v, w are body-frame speeds."""
+
+    pose: Pose2D
+    v: float
+    w: float
+    z: float = 0.0
+
+
+@dataclass(frozen=True)
+class RobotState:
+    name: str
+    odom: Optional[OdomSample] = None       # set on odometry ticks
+    truth: Optional[TruthSample] = None     # set on odometry ticks
+    scan: Optional[np.ndarray] = None       # ranges (m) on lidar ticks
+    contacts: FrozenSet[Contact] = frozenset()   # touching now
+    new_contacts: FrozenSet[Contact] = frozenset()  # began this step
+    contact_count: int = 0                  # contact events since start or reset
+    command: Tuple[float, float] = (0.0, 0.0)  # the saturated (v, w) being executed
+
+
+@dataclass(frozen=True)
+class SimState:
+    time: float                              # s of simulated time after this step
+    robots: Tuple[RobotState, ...]
+    odom_tick: bool = False
+    scan_tick: bool = False
+
+    def robot(self, name: str) -> RobotState:
+        for r in self.robots:
+            if r.name == name:
+                return r
+        raise KeyError(name)
+
+    @property
+    def contacts_changed(self) -> bool:
+        return any(r.new_contacts for r in self.robots)
+
+
+@dataclass
+class _Robot:
+    spec: RobotSpec
+    body: int
+    joints: Tuple[int, int]
+    odom: WheelOdometry
+    spawn: Pose2D
+    inertial: Tuple[tuple, tuple] = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))  # base COM in the link frame
+    command: Tuple[float, float] = (0.0, 0.0)
+    command_time: float = -math.inf
+    applied: Tuple[float, float] = (math.nan, math.nan)
+    contacts: FrozenSet[Contact] = frozenset()
+    contact_count: int = 0
+    last_odom: Optional[OdomSample] = None
+    last_scan: Optional[np.ndarray] = None
+
+
+@contextlib.contextmanager
+def _quiet_stdout():
+    """Silence C-level writes to stdout (file descriptor 1) for the duration."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        with open(os.devnull, "wb") as null:
+            os.dup2(null.fileno(), 1)
+        yield
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
+def _saturate(v: float, limit: float) -> float:
+    return max(-limit, min(limit, v))
+
+
+class Simulator:
+    """N TurtleBot3 Burgers among static walls. Use as a context manager or call ``close()``."""
+
+    def __init__(self, params: SimParams, world: Optional[World] = None):
+        self.params = params
+        self.world = world if world is not None else load_world(params.world)
+        self.geometry: RobotGeometry = read_geometry(params.urdf)
+        self.lidar = LidarModel(params.lidar_beams, params.lidar_range_min, params.lidar_range_max,
+                                params.lidar_noise)
+        self._rng_lidar = np.random.default_rng([params.seed, 1])
+        self._tick = 0
+        self._substeps = max(1, int(round(params.physics_rate / params.step_rate)))
+        self._next_odom = 1.0 / params.odom_rate
+        self._next_scan = 1.0 / params.lidar_rate
+        self._cid = pb.connect(pb.GUI if params.gui else pb.DIRECT)
+        if self._cid < 0:
+            raise SimError("pybullet: cannot connect (GUI needs a display)" if params.gui else "pybullet: cannot connect")
+        self._robots: List[_Robot] = []
+        self._by_name: Dict[str, _Robot] = {}
+        self._urdf_tmp = None
+        try:
+            self._build(params)
+        except BaseException:
+            self.close()
+            raise
+
+    # --- construction ------------------------------------------------------------------------
+
+    def _build(self, params: SimParams) -> None:
+        c = self._cid
+        pb.resetSimulation(physicsClientId=c)
+        pb.setGravity(0, 0, -9.81, physicsClientId=c)
+        pb.setPhysicsEngineParameter(fixedTimeStep=params.dt, numSolverIterations=params.solver_iterations,
+                                     deterministicOverlappingPairs=1, physicsClientId=c)
+        if params.gui:
+            pb.configureDebugVisualizer(pb.COV_ENABLE_GUI, 0, physicsClientId=c)
+        plane = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c)
+        self._ground = pb.createMultiBody(0, plane, physicsClientId=c)
+        pb.changeDynamics(self._ground, -1, lateralFriction=1.0, physicsClientId=c)
+
+        self._wall_of_body: Dict[int, str] = {}
+        for wall in self.world.walls:
+            half = [wall.size_x / 2.0, wall.size_y / 2.0, wall.size_z / 2.0]
+            shape = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=c)
+            visual = pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=[0.75, 0.35, 0.25, 1],
+                                          physicsClientId=c) if params.gui else -1
+            body = pb.createMultiBody(0, shape, visual, basePosition=[wall.cx, wall.cy, wall.z],
+                                      baseOrientation=pb.getQuaternionFromEuler([0, 0, wall.yaw]),
+                                      physicsClientId=c)
+            self._wall_of_body[body] = wall.name
+
+        self._urdf_tmp = urdf_for_pybullet(params.urdf)
+        for i, spec in enumerate(params.robots):
+            with _quiet_stdout():  # the URDF merge prints every link it merges
+                body = pb.loadURDF(self._urdf_tmp, [spec.x, spec.y, 0.0], pb.getQuaternionFromEuler([0, 0, spec.yaw]),
+                                   flags=_URDF_FLAGS, physicsClientId=c)
+            n_joints = pb.getNumJoints(body, physicsClientId=c)
+            names = {pb.getJointInfo(body, j, physicsClientId=c)[1].decode(): j for j in range(n_joints)}
+            joints = (names[LEFT_JOINT], names[RIGHT_JOINT])
+            # the tyres grip; everything else (the caster above all) is a frictionless skid
+            for link in range(-1, n_joints):
+                mu = params.wheel_friction if link in joints else 0.0
+                pb.changeDynamics(body, link, lateralFriction=mu, rollingFriction=0.0, spinningFriction=0.0,
+                                  physicsClientId=c)
+            spawn = Pose2D(spec.x, spec.y, wrap(spec.yaw))
+            odom = WheelOdometry(self.geometry, spawn, (0.0, 0.0), params.odom_noise,
+                                 np.random.default_rng([params.seed, 2, i]))
+            info = pb.getDynamicsInfo(body, -1, physicsClientId=c)
+            robot = _Robot(spec=spec, body=body, joints=joints, odom=odom, spawn=spawn, inertial=(info[3], info[4]))
+            self._robots.append(robot)
+            self._by_name[spec.name] = robot
+            self._check_clear(robot, spawn, "spawned")
+            self._drive(robot, 0.0, 0.0)
+        self._robot_index = {r.body: i for i, r in enumerate(self._robots)}
+        pb.performCollisionDetection(physicsClientId=c)
+
+    def _check_clear(self, robot: _Robot, pose: Pose2D, verb: str) -> None:
+        """Raise SpawnError if the robot at ``pose`` overlaps a wall or another robot."""
+        c = self._cid
+        where = f"robot '{robot.spec.name}' {verb} at pose (x={pose.x:.3f}, y={pose.y:.3f}, yaw={pose.yaw:.3f})"
+        for body, wall in self._wall_of_body.items():
+            pts = pb.getClosestPoints(robot.body, body, 0.0, physicsClientId=c)
+            if any(p[8] < -SPAWN_TOLERANCE for p in pts):
+                raise SpawnError(f"{where} is inside wall '{wall}' of {self.world.source or 'the world'}")
+        for other in self._robots:
+            if other is robot:
+                continue
+            pts = pb.getClosestPoints(robot.body, other.body, 0.0, physicsClientId=c)
+            if any(p[8] < -SPAWN_TOLERANCE for p in pts):
+                raise SpawnError(f"{where} overlaps robot '{other.spec.name}'")
+
+    # --- properties --------------------------------------------------------------------------
+
+    @property
+    def time(self) -> float:
+        """Simulated time, s."""
+        return self._tick * self.params.dt
+
+    @property
+    def period(self) -> float:
+        """Simulated time one ``step()`` advances, s."""
+        return self._substeps * self.params.dt
+
+    @property
+    def robot_names(self) -> Tuple[str, ...]:
+        return tuple(r.spec.name for r in self._robots)
+
+    @property
+    def client_id(self) -> int:
+        return self._cid
+
+    def spawn_pose(self, name: str) -> Pose2D:
+        return self._robot(name).spawn
+
+    def _robot(self, name: str) -> _Robot:
+        try:
+            return self._by_name[name]
+        except KeyError:
+            raise SimError(f"no robot named '{name}' (robots: {', '.join(self.robot_names)})") from None
+
+    def _link_pose(self, r: _Robot):
+        """base_footprint's world pose (pybullet reports the base's centre of mass)."""
+        pos, orn = pb.getBasePositionAndOrientation(r.body, physicsClientId=self._cid)
+        inv_pos, inv_orn = pb.invertTransform(*r.inertial)
+        return pb.multiplyTransforms(pos, orn, inv_pos, inv_orn)
+
+    def _set_link_pose(self, r: _Robot, pos, orn) -> None:
+        com = pb.multiplyTransforms(pos, orn, *r.inertial)
+        pb.resetBasePositionAndOrientation(r.body, com[0], com[1], physicsClientId=self._cid)
+
+    # --- commands ----------------------------------------------------------------------------
+
+    def _drive(self, robot: _Robot, v: float, w: float) -> None:
+        """Set the wheel motors: velocity control while moving; at (0, 0) a position hold at the
+        current wheel angles, as a stopped Dynamixel holds (pybullet's velocity motor at 0 rad/s
+        lets a loaded wheel creep about 0.6 mm/s)."""
+        target = self.geometry.wheel_speeds(v, w)
+        if target == robot.applied:
+            return
+        c = self._cid
+        forces = [self.params.wheel_torque] * 2
+        if v == 0.0 and w == 0.0:
+            angles = [s[0] for s in pb.getJointStates(robot.body, list(robot.joints), physicsClientId=c)]
+            pb.setJointMotorControlArray(robot.body, list(robot.joints), pb.POSITION_CONTROL,
+                                         targetPositions=angles, targetVelocities=[0.0, 0.0],
+                                         forces=forces, physicsClientId=c)
+        else:
+            pb.setJointMotorControlArray(robot.body, list(robot.joints), pb.VELOCITY_CONTROL,
+                                         targetVelocities=list(target), forces=forces, physicsClientId=c)
+        robot.applied = target
+
+    def _command(self, robot: _Robot, cmd: Sequence[float]) -> None:
+        try:
+            v, w = float(cmd[0]), float(cmd[1])
+        except (TypeError, ValueError, IndexError):
+            raise SimError(f"robot '{robot.spec.name}': command {cmd!r} is not (v, w)") from None
+        if not (math.isfinite(v) and math.isfinite(w)):
+            v, w = 0.0, 0.0  # a NaN command stops the robot rather than poisoning the physics
+        robot.command = (_saturate(v, self.params.max_linear), _saturate(w, self.params.max_angular))
+        robot.command_time = self.time
+
+    # --- stepping ----------------------------------------------------------------------------
+
+    def step(self, commands: Optional[Mapping[str, Sequence[float]]] = None) -> SimState:
+        """Apply new (v, w) commands (m/s, rad/s; saturated to the Burger's limits), advance one
+        control period (``physics_rate / step_rate`` physics steps, contacts checked at each), and
+        return the state. A robot with no command for ``cmd_timeout`` s stops."""
+        p = self.params
+        for name, cmd in (commands or {}).items():
+            self._command(self._robot(name), cmd)
+        now = self.time
+        for r in self._robots:
+            if now - r.command_time > p.cmd_timeout:
+                r.command = (0.0, 0.0)
+            self._drive(r, *r.command)
+
+        touching = [set() for _ in self._robots]
+        for _ in range(self._substeps):
+            pb.stepSimulation(physicsClientId=self._cid)
+            self._collect_contacts(touching)
+        self._tick += self._substeps
+        t = self.time
+        eps = 0.25 * p.dt  # float slack on tick times
+
+        new = self._update_contacts(touching)
+        odom_tick = t + eps >= self._next_odom
+        while self._next_odom <= t + eps:
+            self._next_odom += 1.0 / p.odom_rate
+        scan_tick = t + eps >= self._next_scan
+        while self._next_scan <= t + eps:
+            self._next_scan += 1.0 / p.lidar_rate
+        scans = self._scan_all() if scan_tick else None
+        if scans is not None:
+            for r, scan in zip(self._robots, scans):
+                r.last_scan = scan
+
+        states = []
+        for i, r in enumerate(self._robots):
+            odom = truth = None
+            if odom_tick:
+                odom, truth = self._sample(r)
+            states.append(RobotState(name=r.spec.name, odom=odom, truth=truth,
+                                     scan=None if scans is None else scans[i], contacts=r.contacts,
+                                     new_contacts=new[i], contact_count=r.contact_count, command=r.command))
+        return SimState(time=t, robots=tuple(states), odom_tick=odom_tick, scan_tick=scan_tick)
+
+    def run(self, duration: float, commands: Optional[Mapping[str, Sequence[float]]] = None) -> SimState:
+        """Step for ``duration`` s of sim time, re-sending ``commands`` every step. Returns the last state."""
+        state = None
+        n = max(1, int(round(duration / self.period)))
+        for _ in range(n):
+            state = self.step(commands)
+        return state
+
+    def _sample(self, r: _Robot) -> Tuple[OdomSample, TruthSample]:
+        c = self._cid
+        js = pb.getJointStates(r.body, list(r.joints), physicsClientId=c)
+        angles = (js[0][0], js[1][0])
+        speeds = (js[0][1], js[1][1])
+        pose = r.odom.update(angles)
+        v, w = self.geometry.body_speeds(*speeds)
+        odom = OdomSample(pose=pose, v=v, w=w, wheel_angles=angles, wheel_speeds=speeds)
+        r.last_odom = odom
+        return odom, self.truth(r.spec.name)
+
+    def odometry(self, name: str) -> OdomSample:
+        """The robot's latest odometry sample (taken at the last odometry tick)."""
+        r = self._robot(name)
+        if r.last_odom is None:
+            return self._sample(r)[0]
+        return r.last_odom
+
+    def last_scan(self, name: str) -> Optional[np.ndarray]:
+        """The robot's latest scan (ranges, m), or None before the first lidar tick."""
+        return self._robot(name).last_scan
+
+    def truth(self, name: str) -> TruthSample:
+        """The robot's ground-truth pose and body speeds now."""
+        r = self._robot(name)
+        c = self._cid
+        pos, orn = self._link_pose(r)
+        lin, ang = pb.getBaseVelocity(r.body, physicsClientId=c)
+        yaw = pb.getEulerFromQuaternion(orn)[2]
+        v = lin[0] * math.cos(yaw) + lin[1] * math.sin(yaw)
+        return TruthSample(pose=Pose2D(pos[0], pos[1], yaw), v=v, w=ang[2], z=pos[2])
+
+    def _collect_contacts(self, touching: List[set]) -> None:
+        """Add this physics step's robot-wall and robot-robot contacts (one query for all bodies)."""
+        index, walls = self._robot_index, self._wall_of_body
+        for pt in pb.getContactPoints(physicsClientId=self._cid):
+            a, b = pt[1], pt[2]
+            ia, ib = index.get(a), index.get(b)
+            if ia is None and ib is None:
+                continue
+            if ia is not None and ib is not None:
+                touching[ia].add(Contact("robot", self._robots[ib].spec.name))
+                touching[ib].add(Contact("robot", self._robots[ia].spec.name))
+            elif ia is not None and b in walls:
+                touching[ia].add(Contact("wall", walls[b]))
+            elif ib is not None and a in walls:
+                touching[ib].add(Contact("wall", walls[a]))
+
+    def _update_contacts(self, touching: List[set]) -> List[FrozenSet[Contact]]:
+        """Contacts during the last control period; a contact event is one that was not there before."""
+        new_all = []
+        for r, now in zip(self._robots, touching):
+            now = frozenset(now)
+            new = now - r.contacts
+            r.contact_count += len(new)
+            r.contacts = now
+            new_all.append(frozenset(new))
+        return new_all
+
+    def _scan_all(self) -> List[np.ndarray]:
+        """One rayTestBatch for every robot's scanner."""
+        c = self._cid
+        starts, ends = [], []
+        off = np.array(self.geometry.scan_offset)
+        for r in self._robots:
+            pos, orn = self._link_pose(r)
+            rot = np.array(pb.getMatrixFromQuaternion(orn)).reshape(3, 3)
+            s, e = self.lidar.rays(np.array(pos) + rot @ off, rot)
+            starts.append(s)
+            ends.append(e)
+        n = self.lidar.beams
+        starts = np.concatenate(starts)
+        ends = np.concatenate(ends)
+        results = []
+        limit = pb.MAX_RAY_INTERSECTION_BATCH_SIZE if hasattr(pb, "MAX_RAY_INTERSECTION_BATCH_SIZE") else 16384
+        for k in range(0, len(starts), limit):
+            results.extend(pb.rayTestBatch(starts[k:k + limit].tolist(), ends[k:k + limit].tolist(),
+                                           numThreads=1, physicsClientId=c))
+        hit = np.fromiter((res[0] >= 0 for res in results), dtype=bool, count=len(results))
+        frac = np.fromiter((res[2] for res in results), dtype=float, count=len(results))
+        return [self.lidar.ranges(hit[i * n:(i + 1) * n], frac[i * n:(i + 1) * n], self._rng_lidar)
+                for i in range(len(self._robots))]
+
+    # --- teleport and reset ------------------------------------------------------------------
+
+    def teleport(self, name: str, pose: Pose2D) -> None:
+        """Put a robot at ``pose`` at rest, its odometry restarted there (as Gazebo's set_model_state
+        moves a TurtleBot3 whose odometry is world-referenced). SpawnError if the pose is not free;
+        the robot then stays where it was."""
+        r = self._robot(name)
+        c = self._cid
+        old = pb.getBasePositionAndOrientation(r.body, physicsClientId=c)
+        self._place(r, pose)
+        pb.performCollisionDetection(physicsClientId=c)
+        try:
+            self._check_clear(r, pose, "teleported")
+        except SpawnError:
+            pb.resetBasePositionAndOrientation(r.body, old[0], old[1], physicsClientId=c)
+            raise
+        angles = tuple(pb.getJointState(r.body, j, physicsClientId=c)[0] for j in r.joints)
+        r.odom.reset(pose, angles)
+        r.command, r.command_time = (0.0, 0.0), -math.inf
+        r.applied = (math.nan, math.nan)
+        self._drive(r, 0.0, 0.0)
+
+    def _place(self, r: _Robot, pose: Pose2D) -> None:
+        c = self._cid
+        self._set_link_pose(r, [pose.x, pose.y, 0.0], pb.getQuaternionFromEuler([0, 0, pose.yaw]))
+        pb.resetBaseVelocity(r.body, [0, 0, 0], [0, 0, 0], physicsClientId=c)
+        for j in r.joints:
+            angle = pb.getJointState(r.body, j, physicsClientId=c)[0]
+            pb.resetJointState(r.body, j, angle, 0.0, physicsClientId=c)
+
+    def reset(self) -> None:
+        """Every robot back to its spawn pose at rest, odometry and contact counts restarted.
+        Simulated time keeps running (like Gazebo's reset_world), so ROS time never goes back."""
+        for r in self._robots:
+            self._place(r, r.spawn)
+        for r in self._robots:
+            angles = tuple(pb.getJointState(r.body, j, physicsClientId=self._cid)[0] for j in r.joints)
+            r.odom.reset(r.spawn, angles)
+            r.command, r.command_time = (0.0, 0.0), -math.inf
+            r.contacts, r.contact_count = frozenset(), 0
+            r.applied = (math.nan, math.nan)
+            self._drive(r, 0.0, 0.0)
+        pb.performCollisionDetection(physicsClientId=self._cid)
+
+    # --- lifetime ----------------------------------------------------------------------------
+
+    def close(self) -> None:
+        if getattr(self, "_cid", -1) >= 0:
+            try:
+                pb.disconnect(physicsClientId=self._cid)
+            except pb.error:
+                pass
+            self._cid = -1
+        if self._urdf_tmp and os.path.exists(self._urdf_tmp):
+            os.unlink(self._urdf_tmp)
+            self._urdf_tmp = None
+
+    def __enter__(self) -> "Simulator":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def __del__(self):  # pragma: no cover - best effort
+        try:
+            self.close()
+        except Exception:
+            pass

@@ -1,0 +1,64 @@
+#!/usr/bin/python3
+"""rostest: /r1/scan reads the wall face 1.0 m ahead (plus the scanner's 0.032 m offset) in its
+forward beam and inf where nothing is in range; r2 driven into the wall stops at it and the contact
+shows on /sim/contacts with its running count."""
+import math
+import unittest
+
+import rospy
+import rostest
+from diagnostic_msgs.msg import DiagnosticArray
+from nav_msgs.msg import Odometry
+from sensor_msgs.msg import LaserScan
+
+from sim_test_utils import Driver, Latest, sim_sleep, wait_for_clock, xy_yaw
+
+WALL_FACE_X = 2.0  # test/worlds/one_wall.world
+FRONT = 0.038      # base_footprint to the Burger's front, m
+
+
+class SimSensorsTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        wait_for_clock()
+        cls.contacts = Latest("/sim/contacts", DiagnosticArray)
+        cls.contacts.wait()
+
+    def test_scan(self):
+        scan = rospy.wait_for_message("/r1/scan", LaserScan, timeout=30)
+        self.assertEqual(scan.header.frame_id, "r1/base_scan")
+        self.assertEqual(len(scan.ranges), 360)
+        self.assertAlmostEqual(scan.angle_min, 0.0)
+        self.assertAlmostEqual(scan.angle_increment, math.radians(1.0), places=6)
+        self.assertAlmostEqual(scan.range_min, 0.12, places=6)
+        self.assertAlmostEqual(scan.range_max, 3.5, places=6)
+        self.assertAlmostEqual(scan.ranges[0], 1.0 + 0.032, delta=0.02)
+        self.assertTrue(math.isinf(scan.ranges[180]), f"backward beam reads {scan.ranges[180]}")
+        finite = [r for r in scan.ranges if math.isfinite(r)]
+        self.assertTrue(finite and min(finite) >= 0.12 and max(finite) <= 3.5)
+
+    def test_wall_stops_robot_and_contact_reported(self):
+        truth = Latest("/r2/ground_truth", Odometry)
+        truth.wait()
+        driver = Driver("r2")
+        max_x = -1.0
+        end = rospy.get_time() + 4.0  # 0.5 m to go at 0.22 m/s: about 2.3 s
+        while rospy.get_time() < end:
+            driver.send(0.22, 0.0)
+            sim_sleep(0.05)
+            max_x = max(max_x, xy_yaw(truth.msg)[0])
+        driver.send(0.0, 0.0)
+        self.assertLess(max_x, WALL_FACE_X - FRONT + 0.005, "r2 passed through the wall")
+        self.assertGreater(max_x, WALL_FACE_X - FRONT - 0.01, "r2 did not reach the wall")
+        self.assertLess(abs(truth.msg.twist.twist.linear.x), 0.01, "r2 still moving at the wall")
+        status = {s.name: s for s in self.contacts.msg.status}
+        r2 = {kv.key: kv.value for kv in status["r2"].values}
+        self.assertGreaterEqual(int(r2["count"]), 1)
+        self.assertIn("wall:Wall_face_x2", r2["touching"])
+        self.assertEqual(status["r2"].level, 1)
+        self.assertEqual({kv.key: kv.value for kv in status["r1"].values}["count"], "0")
+
+
+if __name__ == "__main__":
+    rospy.init_node("test_sim_sensors")
+    rostest.rosrun("path_planning", "test_sim_sensors", SimSensorsTest)

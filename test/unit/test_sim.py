@@ -1,0 +1,205 @@
+"""The ROS-free pybullet simulator: motion, lidar, walls, contacts, determinism, bad input."""
+import math
+import os
+
+import numpy as np
+import pytest
+
+pytest.importorskip("pybullet", reason="pybullet is not importable (it comes with the venv: make setup)")
+
+from path_planning.sim import RobotSpec, SimParams, SpawnError, resolve_paths  # noqa: E402
+from path_planning.sim.robot import Pose2D  # noqa: E402
+from path_planning.sim.simulator import Simulator  # noqa: E402
+from path_planning.world import WorldError  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ONE_WALL = os.path.join(HERE, "..", "worlds", "one_wall.world")  # wall face at x = 2.0, y in [-2, 2]
+FRONT = 0.038  # m from base_footprint to the Burger's front (body and LDS-01)
+SCAN_X = -0.032  # m, base_scan behind base_footprint
+
+
+def make(robots, world=ONE_WALL, **kw):
+    return Simulator(resolve_paths(SimParams(world=world, robots=tuple(robots), rtf=0.0, **kw)))
+
+
+def dist(a, b):
+    return math.hypot(a.x - b.x, a.y - b.y)
+
+
+def test_straight_line_odometry_and_truth():
+    with make([RobotSpec("r1", -1.0, 0.0, 0.0)]) as sim:
+        sim.run(5.0, {"r1": (0.2, 0.0)})
+        sim.run(0.5, {"r1": (0.0, 0.0)})
+        start = Pose2D(-1.0, 0.0, 0.0)
+        assert dist(sim.truth("r1").pose, start) == pytest.approx(1.0, rel=0.03)
+        assert dist(sim.odometry("r1").pose, start) == pytest.approx(1.0, rel=0.03)
+        assert abs(sim.truth("r1").pose.y) < 0.01
+
+
+def test_rotation_in_place():
+    with make([RobotSpec("r1", -1.0, 0.0, 0.0)]) as sim:
+        sim.run(math.pi, {"r1": (0.0, 1.0)})
+        sim.run(0.5, {"r1": (0.0, 0.0)})
+        for pose in (sim.truth("r1").pose, sim.odometry("r1").pose):
+            assert abs(pose.yaw) == pytest.approx(math.pi, rel=0.03)
+            assert dist(pose, Pose2D(-1.0, 0.0, 0.0)) < 0.01  # turned about its centre
+
+
+def test_commands_are_saturated_to_the_burger_limits():
+    with make([RobotSpec("r1", -1.0, 0.0, 0.0)]) as sim:
+        state = sim.run(2.0, {"r1": (1.0, 0.0)})
+        assert state.robot("r1").command == (0.22, 0.0)
+        assert sim.truth("r1").v == pytest.approx(0.22, rel=0.03)
+        assert sim.odometry("r1").v == pytest.approx(0.22, rel=0.03)
+        sim.run(1.0, {"r1": (0.0, -9.0)})
+        assert sim.truth("r1").w == pytest.approx(-2.84, rel=0.03)
+
+
+def test_robot_stops_without_commands():
+    with make([RobotSpec("r1", -1.0, 0.0, 0.0)], cmd_timeout=0.5) as sim:
+        sim.step({"r1": (0.2, 0.0)})
+        sim.run(0.4)
+        assert sim.truth("r1").v > 0.15  # still executing within the timeout
+        sim.run(0.6)
+        x = sim.truth("r1").pose.x
+        sim.run(2.0)
+        assert abs(sim.truth("r1").v) < 1e-3
+        assert abs(sim.truth("r1").pose.x - x) < 2e-3
+
+
+def test_idle_robot_does_not_creep():
+    with make([RobotSpec("r1", -1.0, 0.0, 0.0)]) as sim:
+        sim.run(30.0)
+        assert dist(sim.truth("r1").pose, Pose2D(-1.0, 0.0, 0.0)) < 2e-3
+
+
+def test_forward_beam_reads_distance_to_wall_face():
+    # base_footprint 1.0 m from the face; the scanner sits 0.032 m behind it
+    with make([RobotSpec("r1", 1.0, 0.0, 0.0), RobotSpec("r2", 1.0, -1.0, math.pi / 2)]) as sim:
+        state = sim.run(0.5)
+        scan = sim.last_scan("r1")
+        assert scan.shape == (360,)
+        assert scan[0] == pytest.approx(1.0 - SCAN_X, abs=0.02)
+        assert np.isinf(scan[180])  # behind: nothing within 3.5 m
+        # beam i at i degrees: r2 faces +y, so the wall (+x) is at -90 degrees = beam 270
+        scan2 = sim.last_scan("r2")
+        assert scan2[270] == pytest.approx(1.0, abs=0.02)  # scanner x = base x when facing +y
+        assert np.isinf(scan2[90])
+        finite = scan[np.isfinite(scan)]
+        assert finite.min() >= 0.12 and finite.max() <= 3.5
+        assert state.time > 0
+
+
+def test_scans_arrive_at_lidar_rate():
+    with make([RobotSpec("r1", 1.0, 0.0, 0.0)]) as sim:
+        ticks = [s.time for s in (sim.step() for _ in range(int(2.0 / sim.period))) if s.scan_tick]
+        assert len(ticks) == 10
+        assert np.diff(ticks) == pytest.approx(0.2)
+
+
+def test_wall_stops_robot_and_contact_is_reported():
+    with make([RobotSpec("r1", 1.5, 1.0, 0.0)]) as sim:
+        max_x, events = -1.0, []
+        for _ in range(int(5.0 / sim.period)):
+            s = sim.step({"r1": (0.22, 0.0)})
+            max_x = max(max_x, sim.truth("r1").pose.x)
+            events.extend(s.robot("r1").new_contacts)
+        assert max_x < 2.0 - FRONT + 0.005  # never through the face
+        assert max_x > 2.0 - FRONT - 0.01   # but it did reach it
+        assert abs(sim.truth("r1").v) < 0.01
+        assert [(c.kind, c.name) for c in events] == [("wall", "Wall_face_x2")]
+        assert s.robot("r1").contact_count == 1
+        assert {c.name for c in s.robot("r1").contacts} == {"Wall_face_x2"}
+
+
+def test_robots_collide_with_each_other():
+    with make([RobotSpec("a", -1.0, -1.0, 0.0), RobotSpec("b", -0.5, -1.0, math.pi)]) as sim:
+        s = sim.run(3.0, {"a": (0.2, 0.0), "b": (0.2, 0.0)})
+        a, b = s.robot("a"), s.robot("b")
+        assert a.contact_count >= 1 and b.contact_count >= 1
+        assert ("robot", "b") in {(c.kind, c.name) for c in a.contacts}
+        assert dist(sim.truth("a").pose, sim.truth("b").pose) > 2 * FRONT - 0.01
+
+
+def _trace(seed, noise):
+    with make([RobotSpec("r1", -1.0, 0.0, 0.0), RobotSpec("r2", 1.0, 1.0, 0.0)], seed=seed,
+              odom_noise=noise, lidar_noise=noise) as sim:
+        out = []
+        for k in range(int(3.0 / sim.period)):
+            s = sim.step({"r1": (0.2, 0.5 * math.sin(k / 20)), "r2": (0.22, 0.0)})
+            if s.scan_tick:
+                out.append((sim.odometry("r1").pose, sim.truth("r1").pose, sim.last_scan("r2").copy(),
+                            s.robot("r2").contact_count))
+        return out
+
+
+def test_deterministic_under_seed():
+    a, b, c = _trace(1, 0.01), _trace(1, 0.01), _trace(2, 0.01)
+    for (oa, ta, sa, na), (ob, tb, sb, nb) in zip(a, b):
+        assert oa == ob and ta == tb and na == nb
+        np.testing.assert_array_equal(sa, sb)
+    assert a[-1][0] != c[-1][0]  # other seed, other odometry noise
+    assert not np.array_equal(a[-1][2], c[-1][2])
+
+
+def test_odometry_noise_drifts_from_truth():
+    noisy = _trace(3, 0.05)[-1]
+    exact = _trace(3, 0.0)[-1]
+    assert dist(noisy[0], noisy[1]) > dist(exact[0], exact[1])
+
+
+def test_teleport_and_reset():
+    with make([RobotSpec("r1", -1.0, 0.0, 0.0)]) as sim:
+        sim.run(1.0, {"r1": (0.2, 0.0)})
+        sim.teleport("r1", Pose2D(0.5, -1.0, 1.0))
+        sim.run(0.5)
+        t, o = sim.truth("r1").pose, sim.odometry("r1").pose
+        assert dist(t, Pose2D(0.5, -1.0, 0)) < 0.005 and t.yaw == pytest.approx(1.0, abs=0.01)
+        assert dist(o, t) < 0.005
+        with pytest.raises(SpawnError, match="r1.*teleported.*Wall_face_x2"):
+            sim.teleport("r1", Pose2D(2.05, 0.0, 0.0))
+        assert dist(sim.truth("r1").pose, t) < 0.005  # stayed
+        sim.reset()
+        sim.run(0.2)
+        assert dist(sim.truth("r1").pose, Pose2D(-1.0, 0.0, 0.0)) < 0.005
+        assert dist(sim.odometry("r1").pose, Pose2D(-1.0, 0.0, 0.0)) < 0.005
+
+
+def test_spawn_inside_wall_names_robot_wall_and_pose():
+    with pytest.raises(SpawnError) as e:
+        make([RobotSpec("r1", 0.0, 0.0, 0.0), RobotSpec("r7", 2.0, 0.5, 0.0)])
+    msg = str(e.value)
+    assert "r7" in msg and "Wall_face_x2" in msg and "x=2.000" in msg and "one_wall.world" in msg
+
+
+def test_spawn_on_another_robot():
+    with pytest.raises(SpawnError, match="robot 'r2'.*overlaps robot 'r1'"):
+        make([RobotSpec("r1", 0.0, 0.0, 0.0), RobotSpec("r2", 0.05, 0.0, 0.0)])
+
+
+def test_missing_and_malformed_world(tmp_path):
+    with pytest.raises(WorldError, match="not found"):
+        make([RobotSpec("r1")], world=str(tmp_path / "nope.world"))
+    bad = tmp_path / "bad.world"
+    bad.write_text("<sdf><world><model name='m'>")
+    with pytest.raises(WorldError, match="bad.world"):
+        make([RobotSpec("r1")], world=str(bad))
+
+
+def test_thesis_world_spawns_default_robots(root):
+    with Simulator(resolve_paths(SimParams(rtf=0.0))) as sim:
+        assert len(sim.world.walls) == 13
+        sim.run(0.4)
+        assert dist(sim.truth("r2").pose, Pose2D(2.11, 2.44, 0.0)) < 0.005
+
+
+def test_simulators_are_independent_clients():
+    with make([RobotSpec("r1", -1.0, 0.0, 0.0)]) as a, make([RobotSpec("r1", -1.0, 0.0, 0.0)]) as b:
+        assert a.client_id != b.client_id
+        a.run(1.0, {"r1": (0.2, 0.0)})
+        b.run(1.0)
+        assert sim_x(a) > -0.85 and sim_x(b) == pytest.approx(-1.0, abs=0.002)
+
+
+def sim_x(sim):
+    return sim.truth("r1").pose.x
