@@ -3,13 +3,14 @@ SHELL := /bin/bash
 .DEFAULT_GOAL := help
 export PATH := /usr/bin:$(PATH)
 
-.PHONY: help setup test unit rostest demo lint bench clean
+.PHONY: help setup test unit rostest demo reproduce lint bench clean
 
 help:
 	@echo "make demo    the two-robot thesis test (Prueba 1, RRT then PRM), headless, with its results table"
 	@echo "make test    every test: unit tests (pytest) and rostests (real rosmaster)"
+	@echo "make reproduce  every configuration of the thesis's Tables 3.1-3.4 -> results/REPRODUCTION.md"
 	@echo "make setup   install ROS 1 (Debian packages), the venv (.venv) and the catkin workspace (.catkin_ws)"
-	@echo "make bench   benchmarks (bench/), printing figures"
+	@echo "make bench   benchmarks (bench/), printing figures; BENCH=planners runs one"
 	@echo "make lint    catkin_lint"
 
 setup:
@@ -25,14 +26,16 @@ rostest: setup
 	@bash tools/run_tests.sh rostest
 
 demo: setup
-	@echo "make demo: not yet — the thesis demo (menuTesis.sh, Prueba 1 with RRT and PRM) lands with the menu issue." >&2
-	@exit 2
+	@./menuTesis.sh --prueba 1 --algoritmo rrt --record --plot && ./menuTesis.sh --prueba 1 --algoritmo prm --record --plot
+
+reproduce: setup
+	@source env.sh && python3 scripts/pruebas reproduce --trials $${TRIALS:-10}
 
 lint: setup
 	@bash tools/run_tests.sh lint
 
 bench: setup
-	@source env.sh && for b in bench/*.py; do echo "== $$b"; python3 "$$b" || exit 1; done
+	@bash tools/bench.sh
 
 clean:
-	rm -rf build .venv .pytest_cache
+	rm -rf build .venv .venv-bench .pytest_cache

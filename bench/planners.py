@@ -1,0 +1,291 @@
+#!/usr/bin/python3
+"""Planner benchmark: every thesis query × algorithm × seeds, and OMPL on the same queries.
+
+For each (query, planner): success rate, median and p90 planning time, median iterations and nodes,
+median path length and length/optimal (raw and shortcut-smoothed), and the count of invalid paths
+according to the independent dense audit (path_planning.audit, not the planners' checker). OMPL's
+RRT, RRTConnect and PRM (``pip install ompl==2.0.1`` in the bench environment) run in the same
+process with the same validity (our exact checker behind OMPL's state validity checker and motion
+validator, the way-out rule included) and the ratio our/OMPL median time is printed. Also: time
+against iterations on a query with no path (feasibility precheck off), and the peak RSS of a
+``plan`` process.
+
+Usage: bench/planners.py [--seeds 50] [--quick] [--no-ompl]
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import resource
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path.insert(0, os.path.join(ROOT, "src"))
+
+from path_planning.audit import audit_path  # noqa: E402
+from path_planning.collision import BoxChecker  # noqa: E402
+from path_planning.params import PlannerParams  # noqa: E402
+from path_planning.planners import plan  # noqa: E402
+from path_planning.planners.problem import Problem  # noqa: E402
+from path_planning.world import build_world  # noqa: E402
+
+WORLD = os.path.join(ROOT, "worlds", "mundo.world")
+OBST = os.path.join(ROOT, "params", "obstacles.yaml")
+
+# (name, obstacle set for RRT, obstacle set for PRM, start, goal) — shared/reference queries
+QUERIES = [
+    ("prueba1/r1", "prueba1", "prueba1", (3.0, -2.0), (-2.5, -0.5)),
+    ("prueba1/r2", "prueba1", "prueba1", (2.0, 3.0), (-0.5, -4.0)),
+    ("prueba2/r1", "prueba2:4,1,7", "prueba2:4,1,7", (0.0, -1.5), (5.0, -4.5)),
+    ("prueba2/r2", "prueba2:4,1,7", "prueba2:4,1,7", (-5.0, -1.0), (-3.0, 4.5)),
+    ("prueba3/r1", "prueba3", "prueba3_prm_r1", (1.0, -2.0), (-1.0, 4.5)),
+    ("prueba3/r2", "prueba3", "prueba3_prm_r2", (5.5, -1.5), (-3.0, -3.5)),
+]
+MAZE = ("prueba3/r1", "prueba3/r2")
+
+
+class Env:
+    """A world and its checker, built once (checker construction is reported, not timed per run)."""
+
+    def __init__(self, oset: str):
+        t = time.perf_counter()
+        self.world, self.oset = build_world(WORLD, oset, OBST)
+        self.checker = BoxChecker(self.world, 0.3)
+        self.build_s = time.perf_counter() - t
+        self.region = self.oset.region
+
+
+_ENVS = {}
+
+
+def env(oset: str) -> Env:
+    if oset not in _ENVS:
+        _ENVS[oset] = Env(oset)
+    return _ENVS[oset]
+
+
+def pct(v, q):
+    return float(np.percentile(v, q)) if len(v) else float("nan")
+
+
+def med(v):
+    return float(np.median(v)) if len(v) else float("nan")
+
+
+def run_ours(label, e: Env, start, goal, params: PlannerParams, seeds, optimal):
+    times, lengths, smooth_l, its, nodes, invalid, ok = [], [], [], [], [], 0, 0
+    for s in seeds:
+        p = params.with_overrides(seed=s)
+        r = plan(e.world, start, goal, p, checker=e.checker)
+        if not r:
+            continue
+        ok += 1
+        times.append(r.stats["solve_cpu_s"])  # to the first path, smoothing excluded
+        its.append(r.iterations)
+        nodes.append(r.nodes)
+        lengths.append(r.raw_length)
+        smooth_l.append(r.length)
+        for path in (r.raw_path, r.path):
+            good, _ = audit_path(path, e.world.boxes, 0.3, e.world.bounds)
+            invalid += 0 if good else 1
+    return dict(label=label, n=len(seeds), ok=ok, t_med=med(times), t_p90=pct(times, 90), it=med(its),
+                nodes=med(nodes), L=med(lengths), L_opt=med(lengths) / optimal if optimal else float("nan"),
+                Ls=med(smooth_l) if params.smooth else float("nan"),
+                Ls_opt=med(smooth_l) / optimal if optimal and params.smooth else float("nan"), invalid=invalid)
+
+
+# --- OMPL ------------------------------------------------------------------------------------------
+
+def ompl_modules():
+    try:
+        from ompl import base as ob, geometric as og, util as ou
+        ou.setLogLevel(ou.LOG_NONE)
+        ob.RNG = ou.RNG
+        return ob, og
+    except Exception as exc:  # ImportError, or a broken wheel
+        return None, str(exc)
+
+
+def run_ompl(name, e: Env, start, goal, seeds, optimal, region=None):
+    ob, og = ompl_modules()
+    problem = Problem(e.checker, start, goal)
+    problem.validate()  # sets the way-out flags for endpoints inside the margin
+    space = ob.RealVectorStateSpace(2)
+    bounds = ob.RealVectorBounds(2)
+    x0, x1, y0, y1 = region or e.checker.bounds
+    bounds.setLow(0, x0)
+    bounds.setHigh(0, x1)
+    bounds.setLow(1, y0)
+    bounds.setHigh(1, y1)
+    space.setBounds(bounds)
+    si = ob.SpaceInformation(space)
+    sx, sy = float(start[0]), float(start[1])
+    gx, gy = float(goal[0]), float(goal[1])
+    checker = e.checker
+
+    def valid(s):
+        x, y = s[0], s[1]
+        return checker.point_free(x, y) or (x == sx and y == sy) or (x == gx and y == gy)
+
+    class Motion(ob.MotionValidator):
+        def checkMotion(self, s1, s2, *rest):
+            return problem.edge_free((s1[0], s1[1]), (s2[0], s2[1]))
+
+    si.setStateValidityChecker(valid)
+    mv = Motion(si)
+    si.setMotionValidator(mv)
+    si.setup()
+    times, lengths, invalid, ok = [], [], 0, 0
+    for s in seeds:
+        ob.RNG.setSeed(int(s) + 1)
+        pdef = ob.ProblemDefinition(si)
+        a = space.allocState()
+        a[0], a[1] = sx, sy
+        b = space.allocState()
+        b[0], b[1] = gx, gy
+        pdef.setStartAndGoalStates(a, b)
+        planner = getattr(og, name)(si)
+        planner.setProblemDefinition(pdef)
+        planner.setup()
+        c0 = time.process_time()
+        status = planner.solve(5.0)
+        dt = time.process_time() - c0
+        if not (pdef.hasExactSolution() if hasattr(pdef, "hasExactSolution") else pdef.hasSolution()):
+            continue
+        ok += 1
+        times.append(dt)
+        path = pdef.getSolutionPath()
+        pts = np.array([[path.getState(i)[0], path.getState(i)[1]] for i in range(path.getStateCount())])
+        lengths.append(float(np.hypot(*np.diff(pts, axis=0).T).sum()))
+        good, _ = audit_path(pts, e.world.boxes, 0.3, e.world.bounds)
+        invalid += 0 if good else 1
+        del status
+    return dict(label=f"ompl {name}", n=len(seeds), ok=ok, t_med=med(times), t_p90=pct(times, 90), it=float("nan"),
+                nodes=float("nan"), L=med(lengths), L_opt=med(lengths) / optimal, Ls=float("nan"),
+                Ls_opt=float("nan"), invalid=invalid)
+
+
+# --- report ----------------------------------------------------------------------------------------
+
+def fmt_row(q, r):
+    def f(v, spec):
+        return format(v, spec) if isinstance(v, (int, float)) and not (isinstance(v, float) and math.isnan(v)) else "-"
+    return (f"{q:<11} {r['label']:<18} {r['ok']:>3}/{r['n']:<3} {f(r['t_med'] * 1e3, '8.2f')} {f(r['t_p90'] * 1e3, '8.2f')} "
+            f"{f(r['it'], '6.0f')} {f(r['nodes'], '6.0f')} {f(r['L'], '7.2f')} {f(r['L_opt'], '6.3f')} "
+            f"{f(r['Ls'], '7.2f')} {f(r['Ls_opt'], '6.3f')} {r['invalid']:>4}")
+
+
+HEADER = (f"{'query':<11} {'planner':<18} {'ok':>7} {'t50[ms]':>8} {'t90[ms]':>8} {'iter':>6} {'nodes':>6} "
+          f"{'L[m]':>7} {'L/opt':>6} {'Ls[m]':>7} {'Ls/opt':>6} {'bad':>4}")
+
+
+def growth(seeds):
+    """Time vs iterations where no path exists: from the big free region to the room that all seven
+    Prueba 2 obstacles close (the tree keeps growing in ~106 m² of free space)."""
+    e = env("prueba2_all")
+    start, goal = (5.0, -4.5), (0.0, -1.5)
+    rows = []
+    for n in (250, 1000, 4000):
+        ts, nodes = [], []
+        for s in seeds:
+            p = PlannerParams(algorithm="rrt", iterations=n, seed=s, precheck=False).with_overrides(sigma=0.7)
+            c0 = time.process_time()
+            r = plan(e.world, start, goal, p, checker=e.checker)
+            ts.append(time.process_time() - c0)
+            assert not r, "the room closed by prueba2_all has no way in"
+            nodes.append(r.nodes)
+        rows.append((n, med(ts), med(nodes)))
+    print("\nRRT time vs iterations, no path exists (prueba2_all, (5, -4.5) -> (0, -1.5), precheck off, sigma 0.7):")
+    print(f"{'n':>6} {'t50[ms]':>9} {'nodes':>7} {'t/n[us]':>8} {'(t/t250)/(n log n / 250 log 250)':>34}")
+    n0, t0, _ = rows[0]
+    for n, t, nd in rows:
+        print(f"{n:>6} {t * 1e3:9.2f} {nd:7.0f} {t / n * 1e6:8.2f} {(t / t0) / ((n * math.log(n)) / (n0 * math.log(n0))):34.2f}")
+    r = plan(e.world, start, goal, PlannerParams(algorithm="rrt", seed=0).with_overrides(sigma=0.7), checker=e.checker)
+    print(f"with the precheck (default): {r.status.name} in {r.time_s * 1e3:.2f} ms — {r.reason}")
+
+
+def plan_rss():
+    """Peak RSS of a `plan` process on the maze (its children's ru_maxrss, KiB on Linux)."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    cmd = [sys.executable, os.path.join(ROOT, "scripts", "plan"), "--obstacles", "prueba3", "--start", "1", "-2",
+           "--goal", "-1", "4.5", "--sigma", "0.7", "--seed", "1", "--smooth"]
+    out = subprocess.run(cmd, capture_output=True, text=True)
+    peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    print(f"\n`plan` process (maze r1, RRT, smoothed): exit {out.returncode}, peak RSS {max(peak, before) / 1024:.1f} MB")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--seeds", type=int, default=50)
+    ap.add_argument("--quick", action="store_true", help="10 seeds, maze queries only")
+    ap.add_argument("--no-ompl", action="store_true")
+    args = ap.parse_args(argv)
+    n_seeds = 10 if args.quick else args.seeds
+    seeds = list(range(n_seeds))
+    queries = [q for q in QUERIES if not args.quick or q[0] in MAZE]
+    ob, og_or_err = ompl_modules()
+    have_ompl = ob is not None and not args.no_ompl
+    if ob is None and not args.no_ompl:
+        print(f"OMPL not importable ({og_or_err}); install it in the bench environment only:\n"
+              f"  python3 -m venv --system-site-packages /tmp/benchvenv && /tmp/benchvenv/bin/pip install ompl==2.0.1\n"
+              f"  /tmp/benchvenv/bin/python bench/planners.py\n"
+              f"Running without the OMPL comparison.\n")
+    print(f"{n_seeds} seeds per row; clearance 0.3 m; t = CPU time to the first path, smoothing excluded (process_time: robust "
+          f"on a shared machine; OMPL's threads included), checker built once per world; "
+          f"bad = invalid paths by the independent dense audit (raw and smoothed)")
+    print(HEADER)
+    ratios = []
+    for name, o_rrt, o_prm, start, goal in queries:
+        e_r, e_p = env(o_rrt), env(o_prm)
+        opt_r = plan(e_r.world, start, goal, PlannerParams(algorithm="visibility"), checker=e_r.checker)
+        opt_p = plan(e_p.world, start, goal, PlannerParams(algorithm="visibility"), checker=e_p.checker)
+        print(fmt_row(name, dict(label="visibility (opt)", n=1, ok=int(bool(opt_r)), t_med=opt_r.time_s,
+                                 t_p90=opt_r.time_s, it=0, nodes=opt_r.nodes, L=opt_r.length, L_opt=1.0,
+                                 Ls=float("nan"), Ls_opt=float("nan"),
+                                 invalid=0 if audit_path(opt_r.path, e_r.world.boxes, 0.3, e_r.world.bounds)[0] else 1)))
+        base = PlannerParams(smooth=True)
+        rows = [
+            ("rrt s0.7", e_r, base.with_overrides(algorithm="rrt", sigma=0.7), opt_r.length),
+            ("rrt s0.9", e_r, base.with_overrides(algorithm="rrt", sigma=0.9), opt_r.length),
+            ("prm (thesis)", e_p, base.with_overrides(algorithm="prm", region=list(e_p.region) if e_p.region else None),
+             opt_p.length),
+            ("prm expand", e_p, base.with_overrides(algorithm="prm", expand=True,
+                                                    region=list(e_p.region) if e_p.region else None), opt_p.length),
+            ("rrt thesis-extr", e_r, PlannerParams(extraction="thesis").with_overrides(sigma=0.7), opt_r.length),
+        ]
+        res = {}
+        for label, e, p, opt in rows:
+            r = run_ours(label, e, start, goal, p, seeds, opt)
+            res[label] = r
+            print(fmt_row(name, r))
+        if have_ompl:
+            for pl, e, opt in (("RRT", e_r, opt_r.length), ("RRTConnect", e_r, opt_r.length), ("PRM", e_p, opt_p.length)):
+                r = run_ompl(pl, e, start, goal, seeds, opt, region=e.region if pl == "PRM" else None)
+                res["ompl " + pl] = r
+                print(fmt_row(name, r))
+            if name in MAZE:
+                ratios.append((name, res["rrt s0.7"]["t_med"] / res["ompl RRT"]["t_med"],
+                               res["prm expand"]["t_med"] / res["ompl PRM"]["t_med"],
+                               res["prm (thesis)"]["t_med"] / res["ompl PRM"]["t_med"]))
+    if ratios:
+        print("\nour/OMPL median time to first solution on the maze (<= 1.0: ours is as fast or faster):")
+        for name, rr, pe, pt in ratios:
+            print(f"  {name}: RRT sigma 0.7 / OMPL RRT = {rr:.2f}; PRM expand / OMPL PRM = {pe:.2f}; "
+                  f"PRM thesis-stop (successes only) / OMPL PRM = {pt:.2f}")
+    print("\nchecker construction (one-off per world): " +
+          ", ".join(f"{k} {v.build_s * 1e3:.0f} ms" for k, v in _ENVS.items()))
+    growth(seeds[:10])
+    plan_rss()
+    sys.stdout.flush()
+    if have_ompl:
+        os._exit(0)  # skip nanobind's leak report of the OMPL module at interpreter exit
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,63 @@
+"""Rapidly-exploring Random Tree, as the thesis describes it (§1.4.4, §2.3.1; LaValle 1998).
+
+Each iteration draws x_rand uniformly in the sampling region — or, with probability ``goal_bias``,
+takes the goal — finds the nearest tree node x_near, steps ``sigma`` metres from it toward the target
+to x_new, and keeps x_new when the segment is free at the clearance. When x_new is within
+``goal_radius`` of the goal and that segment is free too, the goal is linked and the search stops.
+Iterations are samples drawn; nodes are the nodes kept (Tables 3.1-3.3).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..params import PlannerParams
+from .problem import NearestIndex, Problem
+from .search import SearchGraph
+
+
+def solve(problem: Problem, params: PlannerParams, rng: np.random.Generator) -> SearchGraph:
+    """Grow the tree; node 0 is the start, the goal (when linked) is the last node."""
+    p = params.rrt
+    n_iter = params.iterations
+    start, goal = problem.start, problem.goal
+    gx, gy = float(goal[0]), float(goal[1])
+    sigma, radius = p.sigma, p.goal_radius
+    # draw everything up front: one seed gives one tree, whatever the checker does
+    bias = rng.random(n_iter) < p.goal_bias
+    samples = problem.sample(rng, n_iter)
+    samples[bias] = goal
+    index = NearestIndex(capacity=min(n_iter, 4096) + 2, targets=samples)
+    index.add(start)
+    edges = []
+    sx, sy = samples[:, 0].tolist(), samples[:, 1].tolist()
+    edge_free = problem.edge_free
+
+    if math.hypot(start[0] - gx, start[1] - gy) <= radius and edge_free(start, goal):
+        g = index.add(goal)
+        return SearchGraph(index.points, np.array([[0, g]]), 0, 0, 0, g)
+
+    xs, ys = [float(start[0])], [float(start[1])]   # node coordinates as Python floats (fast access)
+    for it in range(1, n_iter + 1):
+        tx, ty = sx[it - 1], sy[it - 1]
+        near = index.nearest_target(it - 1)
+        nx, ny = xs[near], ys[near]
+        vx, vy = tx - nx, ty - ny
+        dist = math.hypot(vx, vy)
+        if dist == 0.0:
+            continue
+        new = (nx + sigma * vx / dist, ny + sigma * vy / dist)
+        if not edge_free((nx, ny), new):
+            continue
+        k = index.add(new)
+        xs.append(new[0])
+        ys.append(new[1])
+        edges.append((near, k))
+        if math.hypot(new[0] - gx, new[1] - gy) <= radius and edge_free(new, goal):
+            g = index.add(goal)
+            edges.append((k, g))
+            return SearchGraph(index.points, np.array(edges), it, index.n - 2, 0, g)
+    return SearchGraph(index.points, np.array(edges, dtype=int).reshape(-1, 2), n_iter, index.n - 1, 0, None,
+                       reason=f"the tree did not reach the goal within {n_iter} iterations "
+                              f"({index.n - 1} nodes, sigma {sigma} m)")
