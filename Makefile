@@ -3,7 +3,7 @@ SHELL := /bin/bash
 .DEFAULT_GOAL := help
 export PATH := /usr/bin:$(PATH)
 
-.PHONY: help setup test unit rostest demo reproduce lint bench clean
+.PHONY: help setup test unit rostest integration demo reproduce lint bench clean
 
 help:
 	@echo "make demo    the two-robot thesis test (Prueba 1, RRT then PRM), headless, with its results table"
@@ -24,6 +24,9 @@ unit: setup
 
 rostest: setup
 	@bash tools/run_tests.sh rostest
+
+integration: setup
+	@bash tools/run_tests.sh integration
 
 demo: setup
 	@./menuTesis.sh --prueba 1 --algoritmo rrt --record --plot && ./menuTesis.sh --prueba 1 --algoritmo prm --record --plot

@@ -33,4 +33,8 @@ if [ "$what" = all ] || [ "$what" = rostest ]; then
   python3 "$ROOT/tools/check_test_results.py" "$results" "$ROOT/test" || rc=1
   [ $rc -ne 0 ] && echo "rostest log: $BUILD/run_tests.log"
 fi
+if [ "$what" = all ] || [ "$what" = integration ]; then
+  echo "== integration tests (menuTesis.sh through its prompts, bags into real Rviz under Xvfb)"
+  (cd "$ROOT" && python3 -m pytest test/integration -q -p no:cacheprovider) || rc=1
+fi
 exit $rc

@@ -1,0 +1,64 @@
+<launch>
+  <!-- One run of a thesis test (menuTesis.sh starts it): bringup + a monitor that writes both
+       robots' results to $(arg output) and then ends the run; optionally a bag of everything shown. -->
+  <arg name="output" doc="JSON file the monitor writes (results/RUN.json)"/>
+  <arg name="prueba" default="1" doc="1 | 2 | 3 (recorded in the output)"/>
+  <arg name="record" default="false" doc="record a bag next to the output (markers, paths, map, tf, odom, scan, results)"/>
+  <arg name="bag" default="$(arg output).bag" doc="bag file when record:=true"/>
+  <arg name="sim_timeout" default="600" doc="give up after this many seconds of sim time"/>
+  <arg name="rviz" default="false" doc="open Rviz"/>
+  <arg name="end_with_monitor" default="true" doc="end the whole run when the monitor has written the results"/>
+  <arg name="rtf" default="0" doc="simulator real-time factor (0: as fast as possible)"/>
+  <arg name="algorithm" default="rrt" doc="rrt | prm"/>
+  <arg name="obstacles_r1" default="prueba1" doc="r1's obstacle set"/>
+  <arg name="obstacles_r2" default="prueba1" doc="r2's obstacle set"/>
+  <arg name="seed" default="1" doc="base seed (r1: seed, r2: seed + 1)"/>
+  <arg name="sigma_r1" default="0.7" doc="r1's RRT step, m"/>
+  <arg name="sigma_r2" default="0.7" doc="r2's RRT step, m"/>
+  <arg name="iterations_r1" default="1000" doc="r1's sample budget"/>
+  <arg name="iterations_r2" default="1000" doc="r2's sample budget"/>
+  <arg name="retries" default="2" doc="replanning attempts after 'no path' (0: the thesis's single attempt)"/>
+  <arg name="run_id" default="" doc="label in results/runs.csv"/>
+  <arg name="results_dir" default="" doc="where runs.csv goes"/>
+  <arg name="r1_x" doc="r1 start x"/>
+  <arg name="r1_y" doc="r1 start y"/>
+  <arg name="r2_x" doc="r2 start x"/>
+  <arg name="r2_y" doc="r2 start y"/>
+  <arg name="goal_r1" doc="r1 goal 'X Y'"/>
+  <arg name="goal_r2" doc="r2 goal 'X Y'"/>
+
+  <include file="$(find path_planning)/launch/bringup.launch" pass_all_args="false">
+    <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="rtf" value="$(arg rtf)"/>
+    <arg name="algorithm" value="$(arg algorithm)"/>
+    <arg name="obstacles_r1" value="$(arg obstacles_r1)"/>
+    <arg name="obstacles_r2" value="$(arg obstacles_r2)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="sigma_r1" value="$(arg sigma_r1)"/>
+    <arg name="sigma_r2" value="$(arg sigma_r2)"/>
+    <arg name="iterations_r1" value="$(arg iterations_r1)"/>
+    <arg name="iterations_r2" value="$(arg iterations_r2)"/>
+    <arg name="retries" value="$(arg retries)"/>
+    <arg name="run_id" value="$(arg run_id)"/>
+    <arg name="results_dir" value="$(arg results_dir)"/>
+    <arg name="r1_x" value="$(arg r1_x)"/>
+    <arg name="r1_y" value="$(arg r1_y)"/>
+    <arg name="r2_x" value="$(arg r2_x)"/>
+    <arg name="r2_y" value="$(arg r2_y)"/>
+    <arg name="goal_r1" value="$(arg goal_r1)"/>
+    <arg name="goal_r2" value="$(arg goal_r2)"/>
+  </include>
+
+  <node pkg="path_planning" type="run_monitor" name="monitor" required="$(arg end_with_monitor)" output="screen">
+    <param name="output" value="$(arg output)"/>
+    <param name="sim_timeout" value="$(arg sim_timeout)"/>
+    <rosparam param="robots">[r1, r2]</rosparam>
+    <rosparam subst_value="true">
+      meta: {prueba: $(arg prueba), algorithm: $(arg algorithm), obstacles_r1: "$(arg obstacles_r1)",
+             obstacles_r2: "$(arg obstacles_r2)", seed: $(arg seed), run_id: "$(arg run_id)"}
+    </rosparam>
+  </node>
+
+  <node if="$(arg record)" pkg="rosbag" type="record" name="record"
+        args="-O $(arg bag) /tf /tf_static /map /map_metadata /r1/planner/markers /r2/planner/markers /r1/plan /r2/plan /r1/odom /r2/odom /r1/scan /r2/scan /r1/planner/result /r2/planner/result /r1/joint_states /r2/joint_states /sim/contacts"/>
+</launch>
