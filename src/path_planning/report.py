@@ -90,7 +90,7 @@ def plot_summaries(summaries: Sequence[Summary], path: str, title: str, by: str 
     labels = []
     for s in summaries:
         if by == "sigma":
-            labels.append(f"{s.robot.upper()} s={s.sigma}")
+            labels.append(f"{s.robot.upper()} σ={s.sigma}")
         elif by == "iterations":
             labels.append(f"{s.robot.upper()} n={s.iterations_budget}")
         else:

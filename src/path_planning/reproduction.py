@@ -141,15 +141,30 @@ def _reading(rows, worse) -> List[str]:
                      ", ".join(f"{r['config']} {r['robot']} ({r['len']:.2f} vs {r['th_len']:.2f} m)" for r in worse) + ".")
     else:
         lines.append("- Length: on every row where the thesis found a path, our smoothed median is no longer "
-                     "than the thesis's; the raw RRT paths are longer where the thesis's greedy walk happened "
-                     "to cut corners (its PRM edges were also checked against the bare walls, without the "
-                     "0.3 m clearance, so its PRM paths could graze walls and be shorter than any valid path).")
+                     "than the thesis's, and it lies within "
+                     f"{max(r['len'] / r['optimal'] for r in rows if r['len'] == r['len']):.3f}x of the optimum.")
+    raw_longer = [r for r in rows if r["th_len"] is not None and r["len_raw"] > r["th_len"]]
+    if raw_longer:
+        lines.append("- Raw (unsmoothed) medians longer than the thesis's single runs: " +
+                     ", ".join(f"{r['config']} {r['robot']} ({r['len_raw']:.2f} vs {r['th_len']:.2f} m)" for r in raw_longer) +
+                     ". A randomized planner's median against one run; also, the thesis's PRM checked its edges against "
+                     "the bare walls (no 0.3 m clearance), which allows shorter paths than any valid one.")
+    same = {}
+    for r in rows:
+        if r["config"].startswith("PRM n="):
+            same.setdefault(r["robot"], set()).add((r["it"], r["len_raw"]))
+    if any(len(v) == 1 for v in same.values()):
+        lines.append("- PRM in Prueba 3: the rows for different n give the same roadmaps for " +
+                     ", ".join(k for k, v in same.items() if len(v) == 1) +
+                     " because the thesis's stopping rule ends sampling at the first sample that lands within 1 m of "
+                     "the goal after 40 samples, before n is reached; the thesis's Table 3.4 reports iterations = n, so "
+                     "its runs there sampled all n.")
     below = [r for r in rows if r["th_len"] is not None and r["optimal"] == r["optimal"] and r["th_len"] < r["optimal"] - 1e-6]
     if below:
         lines.append("- Thesis lengths below the optimum at 0.3 m clearance (impossible for a valid path, so the "
                      "thesis's path entered the clearance or its start differed): " +
                      ", ".join(f"{r['config']} {r['robot']} ({r['th_len']:.2f} < {r['optimal']:.2f} m)" for r in below) + ".")
-    prm = [r for r in rows if r["config"].startswith("PRM")]
+    prm = [r for r in rows if r["config"].startswith("PRM") and r["success"] < 1.0]
     if prm:
         lines.append("- PRM success below 100% is the thesis's own stopping rule (stop sampling once a sample lands "
                      "within 1 m of the goal after 40 samples): the roadmap then often does not yet connect start "
