@@ -10,19 +10,37 @@ catkin_package()
 
 # Every executable in scripts/ (test/unit/test_package.py checks that none is missing).
 catkin_install_python(PROGRAMS
+  scripts/explorer
+  scripts/map_saver
+  scripts/map_server
+  scripts/mapper
   scripts/plan
   scripts/planner_node
+  scripts/pruebas
+  scripts/run_monitor
   scripts/sim_node
   scripts/world_markers
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 
-install(DIRECTORY launch params rviz urdf worlds
+install(DIRECTORY launch maps params rviz urdf worlds
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
 )
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   # Every test/*.test (test/unit/test_package.py checks that none is missing).
+  add_rostest(test/bad_params.test)
+  add_rostest(test/bag_record.test)
+  add_rostest(test/crossing.test)
+  add_rostest(test/goal_topic.test)
+  add_rostest(test/mapping.test)
+  add_rostest(test/prueba1_prm.test)
+  add_rostest(test/prueba1_rrt.test)
+  add_rostest(test/sim_bad_input.test)
+  add_rostest(test/sim_clock.test)
+  add_rostest(test/sim_motion.test)
+  add_rostest(test/sim_multi.test)
+  add_rostest(test/sim_sensors.test)
   add_rostest(test/world_markers.test)
 endif()

@@ -123,8 +123,12 @@ run_test() {
   if [ "$TRIALS" -gt 1 ] || [ "$PLOT" = true ]; then
     local sum=(summary "${files[@]}" --title "Prueba $prueba ${alg^^}")
     [ "$PLOT" = true ] && sum+=(--plot "$RESULTS/prueba${prueba}-${alg}-$(date +%Y%m%d-%H%M%S).png")
-    echo
-    python3 "$ROOT/scripts/pruebas" "${sum[@]}"
+    if [ "$TRIALS" -gt 1 ]; then
+      echo
+      python3 "$ROOT/scripts/pruebas" "${sum[@]}"
+    else
+      python3 "$ROOT/scripts/pruebas" "${sum[@]}" | grep '^grafico:'
+    fi
   fi
   echo "CSV: $RESULTS/runs.csv"
   [ "$RECORD" = true ] && echo "Bag: $LAST_BAG"

@@ -5,6 +5,7 @@
   <arg name="gui" default="false" doc="open the pybullet window"/>
   <arg name="rtf" default="1.0" doc="simulator real-time factor; 0 = as fast as possible"/>
   <arg name="world" default="$(find path_planning)/worlds/mundo.world" doc="Gazebo SDF world"/>
+  <arg name="map" default="$(find path_planning)/maps/mapa.yaml" doc="map served on /map for Rviz (map_server format)"/>
   <arg name="obstacles" default="prueba1" doc="virtual obstacle set for both robots (params/obstacles.yaml)"/>
   <arg name="obstacles_r1" default="$(arg obstacles)" doc="r1's obstacle set (Prueba 3 PRM: prueba3_prm_r1)"/>
   <arg name="obstacles_r2" default="$(arg obstacles)" doc="r2's obstacle set (Prueba 3 PRM: prueba3_prm_r2)"/>
@@ -35,6 +36,7 @@
 
   <include file="$(find path_planning)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
+    <arg name="map" value="$(arg map)"/>
     <arg name="gui" value="$(arg gui)"/>
     <arg name="rtf" value="$(arg rtf)"/>
     <arg name="r1_x" value="$(arg r1_x)"/>

@@ -19,7 +19,12 @@
   <arg name="r2_y" default="2.44" doc="r2 spawn y in map, m (thesis launch: 2.44)"/>
   <arg name="r2_yaw" default="0.0" doc="r2 spawn heading in map, rad (thesis launch: 0)"/>
 
+  <arg name="serve_map" default="true" doc="serve a map on /map and static_map (map_server format), as the thesis's map_server"/>
+  <arg name="map" default="$(find path_planning)/maps/mapa.yaml" doc="the map_server YAML to serve (made by mapping.launch)"/>
+
   <param name="/use_sim_time" value="true"/>
+
+  <node if="$(arg serve_map)" pkg="path_planning" type="map_server" name="map_server" args="$(arg map)"/>
 
   <node pkg="path_planning" type="sim_node" name="sim" output="screen" required="true">
     <param name="world" value="$(arg world)"/>

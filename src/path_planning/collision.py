@@ -456,8 +456,9 @@ class GridChecker(CollisionChecker):
         self.occupied_value = occupied_value
         self.unknown_is_obstacle = unknown_is_obstacle
         occ = data >= occupied_value
+        self.unknown = data < 0
         if unknown_is_obstacle:
-            occ |= data < 0
+            occ |= self.unknown
         self.occupied = occ
         if occ.any():
             self.cell_clearance = distance_transform_edt(~occ) * self.res - 0.5 * self.res
@@ -516,8 +517,12 @@ class GridChecker(CollisionChecker):
         i, j, inside = self._cells(self._to_grid(np.array([[x, y]])))
         if not inside[0]:
             return "outside the map"
-        return f"occupied map cell ({int(i[0])}, {int(j[0])})" if self.occupied[j[0], i[0]] else \
-            f"map obstacle near cell ({int(i[0])}, {int(j[0])})"
+        cell = f"({int(i[0])}, {int(j[0])})"
+        if self.occupied[j[0], i[0]]:
+            if self.unknown[j[0], i[0]]:
+                return f"unknown map cell {cell} (unmapped space counts as an obstacle)"
+            return f"occupied map cell {cell}"
+        return f"map obstacle near cell {cell}"
 
 
 class CompositeChecker(CollisionChecker):

@@ -5,6 +5,7 @@ parameters; and planning trials over seeds with the core (no ROS, no driving). R
 """
 from __future__ import annotations
 
+import math
 import os
 import statistics
 from dataclasses import dataclass, field
@@ -148,8 +149,9 @@ def summarize(rows: Sequence) -> List[Summary]:
     for (robot, alg, sigma, budget), ds in groups.items():
         ok = [d for d in ds if d["success"]]
         cols = {c: _stats([float(d[c]) for d in ok]) for c in ("iterations", "nodes", "length", "time_s")}
+        optima = [float(d["optimal"]) for d in ds if d.get("optimal") is not None and math.isfinite(float(d["optimal"]))]
         out.append(Summary(robot, alg, sigma, budget, len(ds), len(ok) / len(ds), cols,
-                           float(np.nanmin([float(d.get("optimal", float("nan"))) for d in ds] + [np.inf]))))
+                           min(optima) if optima else float("nan")))
     return sorted(out, key=lambda s: (s.algorithm, -(s.sigma or 0), s.robot, s.iterations_budget))
 
 

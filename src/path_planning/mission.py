@@ -14,7 +14,7 @@ from path_planning.control import ControllerParams, PathFollower
 from path_planning.coordination import Coordinator, CoordinationParams, Peer, parked_obstacles, remaining_path
 from path_planning.metrics import RunRecord
 from path_planning.params import PlannerParams
-from path_planning.planners import plan
+from path_planning.planners import make_checker, plan
 from path_planning.planners.result import PlanResult, Status
 from path_planning.world import World
 
@@ -44,6 +44,7 @@ class Mission:
         self.replan_after = replan_after
         self.retries = int(retries)
         self.log = log
+        self.checker = make_checker(world, params)   # built once, outside the measured planning time
         self.state = State.IDLE
         self.follower: Optional[PathFollower] = None
         self.result: Optional[PlanResult] = None
@@ -57,12 +58,13 @@ class Mission:
     def plan_to(self, goal: Sequence[float], pose: Sequence[float], extra_obstacles=(), run_id: str = "") -> PlanResult:
         """Plan from ``pose`` to ``goal``; on success the robot starts driving, else it stays put."""
         world = self.world.with_boxes(extra_obstacles) if extra_obstacles else self.world
+        checker = make_checker(world, self.params) if extra_obstacles else self.checker
         params = self.params
         if params.seed is not None and self._plans:
             params = replace(params, seed=params.seed + self._plans)  # a replan draws new samples
         self._plans += 1
         start = (float(pose[0]), float(pose[1]))
-        result = plan(world, start, (float(goal[0]), float(goal[1])), params)
+        result = plan(world, start, (float(goal[0]), float(goal[1])), params, checker=checker)
         attempts = 1
         while result.status == Status.NO_PATH and attempts <= self.retries and result.iterations > 0:
             # A sampling planner that ran out of luck (not a query with no path): the next seed.
@@ -70,7 +72,7 @@ class Mission:
                      f"{None if params.seed is None else params.seed + 1000 * attempts}")
             if params.seed is not None:
                 params = replace(params, seed=self.params.seed + 1000 * attempts)
-            result = plan(world, start, (float(goal[0]), float(goal[1])), params)
+            result = plan(world, start, (float(goal[0]), float(goal[1])), params, checker=checker)
             attempts += 1
         replanning = self.record is not None and self.state == State.DRIVING and extra_obstacles
         if not replanning:

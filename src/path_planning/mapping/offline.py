@@ -1,0 +1,95 @@
+"""Map a world without ROS: the pybullet simulator, the waypoint explorer and the multi-robot mapper
+in one loop (what ``launch/mapping.launch`` does with nodes, in one process and as fast as possible).
+
+``pose_source`` chooses what the mapper is given as each scan's odometry: ``"truth"`` (the
+simulator's ground-truth pose: the mapping-only upper bound) or ``"odom"`` (wheel odometry, noisy
+when ``odom_noise`` > 0). The robots are steered on the mapper's pose estimate, as the nodes do.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Dict, Mapping, Optional, Sequence, Tuple
+
+import numpy as np
+
+from path_planning.mapping.exploration import (DEFAULT_ROUTES, FollowerConfig, GrowthMonitor,
+                                               WaypointFollower)
+from path_planning.mapping.mapper import MapperConfig, MultiRobotMapper, wrap
+
+
+@dataclass
+class MappingRun:
+    """The outcome of :func:`map_world`."""
+
+    mapper: MultiRobotMapper
+    sim_time: float                        # s of simulated time
+    wall_time: float                       # s
+    scans: int
+    contacts: int                          # robot-wall / robot-robot contact events
+    finished: bool                         # every route completed
+    stopped_growing: bool
+    pose_errors: Dict[str, list] = field(default_factory=dict)  # per robot: |estimate − truth| (m) per scan
+    heading_errors: Dict[str, list] = field(default_factory=dict)  # per robot: estimate − truth (rad) per scan
+    insert_time: float = 0.0               # s spent in the mapper (matching + insertion)
+
+
+def map_world(sim_params, mapper_config: MapperConfig = MapperConfig(),
+              routes: Mapping[str, Sequence[Tuple[float, float]]] = DEFAULT_ROUTES,
+              pose_source: str = "odom", max_time: float = 600.0,
+              growth: Optional[GrowthMonitor] = None,
+              follower: FollowerConfig = FollowerConfig()) -> MappingRun:
+    """Drive every robot of ``sim_params`` along its route while mapping; stop when all routes are
+    done, the map stops growing (if ``growth``), or after ``max_time`` s of simulated time."""
+    from path_planning.sim import Simulator, resolve_paths
+
+    if pose_source not in ("truth", "odom"):
+        raise ValueError(f"pose_source '{pose_source}' must be 'truth' or 'odom'")
+    params = resolve_paths(sim_params)
+    start = time.perf_counter()
+    with Simulator(params) as sim:
+        angles = sim.lidar.angles()
+        offset = tuple(sim.geometry.scan_offset[:2]) + (0.0,)
+        mapper = MultiRobotMapper(mapper_config)
+        followers = {}
+        for name in sim.robot_names:
+            mapper.add_robot(name, scan_offset=offset)  # odometry starts at the spawn pose: map = odom
+            followers[name] = WaypointFollower(routes.get(name, ()), follower)
+        errors = {n: [] for n in sim.robot_names}
+        heading = {n: [] for n in sim.robot_names}
+        commands = {n: (0.0, 0.0) for n in sim.robot_names}
+        scans = 0
+        insert_time = 0.0
+        stopped = False
+
+        def source_pose(n):
+            p = sim.truth(n).pose if pose_source == "truth" else sim.odometry(n).pose
+            return (p.x, p.y, p.yaw)
+
+        state = sim.step(commands)
+        while state.time < max_time:
+            state = sim.step(commands)
+            if state.scan_tick:
+                for rs in state.robots:
+                    t0 = time.perf_counter()
+                    est = mapper.add_scan(rs.name, source_pose(rs.name), rs.scan, angles,
+                                          params.lidar_range_min, params.lidar_range_max)
+                    insert_time += time.perf_counter() - t0
+                    scans += 1
+                    truth = sim.truth(rs.name).pose
+                    errors[rs.name].append(float(np.hypot(est[0] - truth.x, est[1] - truth.y)))
+                    heading[rs.name].append(wrap(est[2] - truth.yaw))
+                if growth is not None and growth.update(state.time, mapper.grid.known_area()):
+                    stopped = True
+                    break
+                if all(f.done for f in followers.values()):
+                    break
+            if state.odom_tick:
+                # steer on the last corrected pose advanced by the odometry since (as tf map→base does)
+                commands = {n: followers[n].command(mapper.predict(n, source_pose(n))) for n in sim.robot_names}
+        contacts = sum(rs.contact_count for rs in state.robots)
+        finished = all(f.done for f in followers.values())
+        sim_time = state.time
+    return MappingRun(mapper=mapper, sim_time=sim_time, wall_time=time.perf_counter() - start, scans=scans,
+                      contacts=contacts, finished=finished, stopped_growing=stopped, pose_errors=errors, heading_errors=heading,
+                      insert_time=insert_time)

@@ -1,0 +1,133 @@
+"""The mapping node: both robots' scans into one occupancy grid (the thesis's gmapping step).
+
+Subscribes ``/<robot>/scan`` for every robot of ``~robots``; the scan's odometry pose comes from tf
+(``<robot>/odom → <scan frame>`` at the scan's stamp). Publishes latched ``/map`` and
+``/map_metadata`` at most every ``~map_update_interval`` s, ``/<robot>/mapped_pose`` (the corrected
+base pose, per scan) and, with ``~publish_tf``, the corrected ``map → <robot>/odom`` at 20 Hz.
+"""
+from __future__ import annotations
+
+import math
+import sys
+import threading
+
+import numpy as np
+import rospy
+import tf2_ros
+from geometry_msgs.msg import PoseStamped, TransformStamped
+from nav_msgs.msg import MapMetaData
+from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
+from sensor_msgs.msg import LaserScan
+
+from path_planning.mapping.mapper import MapperConfig, MultiRobotMapper, compose, inverse
+from path_planning.ros.map_msgs import metadata, to_msg
+
+
+def _yaw(q) -> float:
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+def _pose2d(tf: TransformStamped):
+    t = tf.transform
+    return (t.translation.x, t.translation.y, _yaw(t.rotation))
+
+
+def _set_yaw(q, yaw: float) -> None:
+    q.x = q.y = 0.0
+    q.z, q.w = math.sin(yaw / 2.0), math.cos(yaw / 2.0)
+
+
+class MapperNode:
+    """Messages in, :class:`MultiRobotMapper` calls, messages out."""
+
+    def __init__(self):
+        self.robots = list(rospy.get_param("~robots", ["r1", "r2"]))
+        self.map_frame = rospy.get_param("~map_frame", "map")
+        self.publish_tf = bool(rospy.get_param("~publish_tf", True))
+        self.interval = float(rospy.get_param("~map_update_interval", 2.0))
+        correct = bool(rospy.get_param("~correct", True))
+        if not self.robots or not all(isinstance(r, str) and r for r in self.robots):
+            raise ValueError(f"~robots must be a non-empty list of robot names, got {self.robots!r}")
+        if not self.interval > 0:
+            raise ValueError(f"~map_update_interval must be > 0 s, got {self.interval}")
+        self.mapper = MultiRobotMapper(MapperConfig(correct=correct))
+        self.lock = threading.Lock()
+        self.buffer = tf2_ros.Buffer(rospy.Duration(10.0))
+        self.listener = tf2_ros.TransformListener(self.buffer)
+        self.broadcaster = tf2_ros.TransformBroadcaster()
+        self.map_pub = rospy.Publisher("/map", OccupancyGridMsg, queue_size=1, latch=True)
+        self.meta_pub = rospy.Publisher("/map_metadata", MapMetaData, queue_size=1, latch=True)
+        self.pose_pubs = {r: rospy.Publisher(f"/{r}/mapped_pose", PoseStamped, queue_size=5) for r in self.robots}
+        self.dirty = False
+        self.last_map = rospy.Time(0)
+        for r in self.robots:
+            rospy.Subscriber(f"/{r}/scan", LaserScan, self.on_scan, callback_args=r, queue_size=1,
+                             buff_size=1 << 16)
+        rospy.Timer(rospy.Duration(self.interval), self.publish_map)
+        if self.publish_tf:
+            rospy.Timer(rospy.Duration(0.05), self.publish_transforms)
+        rospy.loginfo("mapper: robots %s, pose correction %s, /map every %.1f s, %s map -> rX/odom",
+                      self.robots, "on" if correct else "off", self.interval,
+                      "publishing" if self.publish_tf else "not publishing")
+
+    def on_scan(self, scan: LaserScan, robot: str) -> None:
+        odom_frame = f"{robot}/odom"
+        try:
+            odom_scan = self.buffer.lookup_transform(odom_frame, scan.header.frame_id, scan.header.stamp,
+                                                     rospy.Duration(0.5))
+            base_scan = self.buffer.lookup_transform(f"{robot}/base_footprint", scan.header.frame_id,
+                                                     rospy.Time(0), rospy.Duration(0.5))
+        except (tf2_ros.LookupException, tf2_ros.ExtrapolationException, tf2_ros.ConnectivityException) as exc:
+            rospy.logwarn_throttle(5.0, "%s mapper: scan skipped, no transform: %s", robot, exc)
+            return
+        offset = _pose2d(base_scan)
+        odom_base = compose(_pose2d(odom_scan), inverse(offset))
+        ranges = np.asarray(scan.ranges, dtype=float)
+        angles = scan.angle_min + scan.angle_increment * np.arange(ranges.size)
+        with self.lock:
+            if robot not in self.mapper.robots:
+                self.mapper.add_robot(robot, scan_offset=offset)
+            pose = self.mapper.add_scan(robot, odom_base, ranges, angles, scan.range_min, scan.range_max)
+            self.dirty = True
+        msg = PoseStamped()
+        msg.header.stamp, msg.header.frame_id = scan.header.stamp, self.map_frame
+        msg.pose.position.x, msg.pose.position.y = pose[0], pose[1]
+        _set_yaw(msg.pose.orientation, pose[2])
+        self.pose_pubs[robot].publish(msg)
+
+    def publish_map(self, _event=None) -> None:
+        with self.lock:
+            if not self.dirty:
+                return
+            grid = self.mapper.grid.to_grid(self.map_frame)
+            self.dirty = False
+            tracks = {n: (t.accepted, t.scans) for n, t in self.mapper.robots.items()}
+        stamp = rospy.Time.now()
+        self.map_pub.publish(to_msg(grid, stamp))
+        self.meta_pub.publish(metadata(grid, stamp))
+        known = np.count_nonzero(grid.data >= 0) * grid.resolution ** 2
+        rospy.logdebug("mapper: /map %.1f m² known; matches accepted %s", known, tracks)
+
+    def publish_transforms(self, _event=None) -> None:
+        with self.lock:
+            corrections = {n: t.map_to_odom for n, t in self.mapper.robots.items()}
+        stamp = rospy.Time.now() + rospy.Duration(0.1)  # valid a little ahead, as gmapping's
+        out = []
+        for name, (x, y, yaw) in corrections.items():
+            tf = TransformStamped()
+            tf.header.stamp, tf.header.frame_id, tf.child_frame_id = stamp, self.map_frame, f"{name}/odom"
+            tf.transform.translation.x, tf.transform.translation.y = x, y
+            _set_yaw(tf.transform.rotation, yaw)
+            out.append(tf)
+        if out:
+            self.broadcaster.sendTransform(out)
+
+
+def main(argv=None):
+    rospy.init_node("mapper")
+    try:
+        MapperNode()
+    except ValueError as exc:
+        rospy.logfatal("mapper: %s", exc)
+        sys.exit(2)
+    rospy.spin()
