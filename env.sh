@@ -6,8 +6,12 @@ if [ ! -f "$_pp_root/build/devel/setup.bash" ] || [ ! -x "$_pp_root/.venv/bin/py
   echo "path_planning: not set up yet — run 'make setup' in $_pp_root first" >&2
   return 1 2>/dev/null || exit 1
 fi
-[ -f /opt/ros/noetic/setup.bash ] && source /opt/ros/noetic/setup.bash
-source "$_pp_root/build/devel/setup.bash"
+# catkin's setup scripts read "$@": source them from a function, so the caller's arguments (e.g. a
+# script's --help) are not taken for theirs.
+_pp_source() { local f=$1; shift; source "$f"; }
+[ -f /opt/ros/noetic/setup.bash ] && _pp_source /opt/ros/noetic/setup.bash
+_pp_source "$_pp_root/build/devel/setup.bash"
+unset -f _pp_source
 # The venv (--system-site-packages) sees Debian's ROS modules plus pybullet; its python3 comes first,
 # so `python3`, `#!/usr/bin/env python3` tools (hztest, publishtest) and our nodes see the same modules.
 export VIRTUAL_ENV="$_pp_root/.venv"

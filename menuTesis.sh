@@ -5,6 +5,7 @@
 # Scripted:      ./menuTesis.sh --prueba 2 --algoritmo prm [--obstaculos 4,1,7] [--seed 5]
 #                  [--iteraciones N] [--iteraciones-r1 N] [--iteraciones-r2 N] [--sigma-r1 S] [--sigma-r2 S]
 #                  [--meta-r1 X Y] [--meta-r2 X Y] [--trials N] [--plot] [--record] [--rviz] [--rtf R]
+# Mapping:       ./menuTesis.sh --mapeo [--rviz]   (the thesis's ejecutar_gmapping: maps/mapa.pgm + .yaml)
 #
 # Each run starts what is not running (a ROS master at ROS_MASTER_URI, the simulator, one planner per
 # robot, a monitor) through launch/prueba.launch, runs both robots in parallel, waits for both results
@@ -20,10 +21,10 @@ RESULTS="${PATH_PLANNING_RESULTS:-$ROOT/results}"
 mkdir -p "$RESULTS"
 
 PRUEBA="" ALG="" OBST="" SEED=1 ITER="" ITER_R1="" ITER_R2="" SIGMA_R1="" SIGMA_R2=""
-META_R1="" META_R2="" TRIALS=1 PLOT=false RECORD=false RVIZ=false RTF=0 SCRIPTED=false
+META_R1="" META_R2="" TRIALS=1 PLOT=false RECORD=false RVIZ=false RTF=0 SCRIPTED=false MAPEO=false
 LAUNCH_PID=""
 
-usage() { sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; }
 die() { echo "menuTesis: $*" >&2; exit 2; }
 
 while [ $# -gt 0 ]; do
@@ -44,6 +45,7 @@ while [ $# -gt 0 ]; do
     --record) RECORD=true; shift ;;
     --rviz) RVIZ=true; shift ;;
     --rtf) RTF=$2; shift 2 ;;
+    --mapeo) MAPEO=true; shift ;;
     -h|--help) usage; exit 0 ;;
     *) die "unknown option '$1' (see --help)" ;;
   esac
@@ -94,9 +96,23 @@ run_once() {
   local port=${ROS_MASTER_URI##*:}; port=${port%%/*}
   local log="$RESULTS/$run_id.log"
   mapfile -t la <<< "$launch_args"
+  local sim=true rviz=$RVIZ
+  if rosnode list 2>/dev/null | grep -qx /sim; then
+    # A simulator is already running (and maybe Rviz): use it; put the robots at the test's starts,
+    # as the thesis's user did with Rviz's 2D Pose Estimate.
+    sim=false
+    rosnode list 2>/dev/null | grep -qx /rviz && rviz=false
+    local r x y
+    for r in r1 r2; do
+      x=$(printf '%s\n' "${la[@]}" | sed -n "s/^${r}_x:=//p"); y=$(printf '%s\n' "${la[@]}" | sed -n "s/^${r}_y:=//p")
+      echo "Simulador en marcha: $r a la salida ($x, $y)"
+      rostopic pub -1 "/$r/initialpose" geometry_msgs/PoseWithCovarianceStamped \
+        "{header: {frame_id: map}, pose: {pose: {position: {x: $x, y: $y}, orientation: {w: 1.0}}}}" > /dev/null
+    done
+  fi
   echo "Ejecutando Prueba $prueba con ${alg^^} (semilla $seed)... registro: $log"
   roslaunch -p "$port" path_planning prueba.launch "${la[@]}" output:="$LAST_JSON" run_id:="$run_id" \
-    results_dir:="$RESULTS" rviz:="$RVIZ" rtf:="$RTF" record:="$RECORD" bag:="$LAST_BAG" \
+    results_dir:="$RESULTS" rviz:="$rviz" sim:="$sim" rtf:="$RTF" record:="$RECORD" bag:="$LAST_BAG" \
     > "$log" 2>&1 &
   LAUNCH_PID=$!
   wait "$LAUNCH_PID" 2>/dev/null
@@ -258,6 +274,22 @@ main_menu() {
   done
 }
 
+run_mapping() {
+  local port=${ROS_MASTER_URI##*:}; port=${port%%/*}
+  local log="$RESULTS/mapeo-$(date +%Y%m%d-%H%M%S).log"
+  echo "Mapeando el mundo con los laseres de ambos robots... registro: $log"
+  roslaunch -p "$port" path_planning mapping.launch rviz:="$RVIZ" rtf:="${MAP_RTF:-0}" > "$log" 2>&1 &
+  LAUNCH_PID=$!
+  wait "$LAUNCH_PID" 2>/dev/null
+  LAUNCH_PID=""
+  grep -E "saved|routes done|mapped" "$log" | sed 's/^.*\]: //' | tail -3
+  echo "Mapa: $ROOT/maps/mapa.pgm, $ROOT/maps/mapa.yaml"
+}
+
+if [ "$MAPEO" = true ]; then
+  run_mapping
+  exit $?
+fi
 if [ "$SCRIPTED" = true ]; then
   [[ "$PRUEBA" =~ ^[123]$ ]] || die "--prueba '$PRUEBA' must be 1, 2 or 3"
   [ "$ALG" = rrt ] || [ "$ALG" = prm ] || die "--algoritmo '$ALG' must be rrt or prm"

@@ -2,6 +2,7 @@
   <!-- The multi-agent system of the thesis: the simulator with both TurtleBot3 Burgers, one planner
        node per robot (RRT or PRM), and optionally Rviz. Defaults: Prueba 1's queries (fixed walls). -->
   <arg name="rviz" default="false" doc="open Rviz with rviz/path_planning.rviz"/>
+  <arg name="sim" default="true" doc="start the simulator (false: use one that is already running; the r1_/r2_ poses are then not applied)"/>
   <arg name="gui" default="false" doc="open the pybullet window"/>
   <arg name="rtf" default="1.0" doc="simulator real-time factor; 0 = as fast as possible"/>
   <arg name="world" default="$(find path_planning)/worlds/mundo.world" doc="Gazebo SDF world"/>
@@ -34,7 +35,7 @@
   <arg name="goal_r1" default="-2.5 -0.5" doc="r1 goal 'X Y' (Prueba 1: -2.5 -0.5); empty: wait for a 2D Nav Goal"/>
   <arg name="goal_r2" default="-0.5 -4.0" doc="r2 goal 'X Y' (Prueba 1: -0.5 -4.0); empty: wait for a 2D Nav Goal"/>
 
-  <include file="$(find path_planning)/launch/sim.launch">
+  <include if="$(arg sim)" file="$(find path_planning)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>
     <arg name="map" value="$(arg map)"/>
     <arg name="gui" value="$(arg gui)"/>

@@ -7,6 +7,7 @@
   <arg name="bag" default="$(arg output).bag" doc="bag file when record:=true"/>
   <arg name="sim_timeout" default="600" doc="give up after this many seconds of sim time"/>
   <arg name="rviz" default="false" doc="open Rviz"/>
+  <arg name="sim" default="true" doc="start the simulator (false: a running one, robots teleported to their starts beforehand)"/>
   <arg name="end_with_monitor" default="true" doc="end the whole run when the monitor has written the results"/>
   <arg name="rtf" default="0" doc="simulator real-time factor (0: as fast as possible)"/>
   <arg name="algorithm" default="rrt" doc="rrt | prm"/>
@@ -29,6 +30,7 @@
 
   <include file="$(find path_planning)/launch/bringup.launch" pass_all_args="false">
     <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="sim" value="$(arg sim)"/>
     <arg name="rtf" value="$(arg rtf)"/>
     <arg name="algorithm" value="$(arg algorithm)"/>
     <arg name="obstacles_r1" value="$(arg obstacles_r1)"/>

@@ -41,7 +41,7 @@ def run_table(records: Sequence[dict], thesis: Optional[Sequence[dict]] = None) 
     rows = []
     for r in sorted(records, key=lambda d: (d["algorithm"], d["robot"])):
         rows.append([r["algorithm"].upper(), r["robot"].upper(), int(r["iterations"]), int(r["nodes"]),
-                     float(r["path_length"]) if r["success"] else float("nan"), float(r["plan_time_s"]),
+                     float(r["path_length"]) if r["success"] else float("nan"), f"{float(r['plan_time_s']):.3f}",
                      bool(r["success"]), bool(r.get("arrived", False)), float(r.get("goal_error", float("nan"))),
                      int(r.get("contacts", 0))])
         t = _thesis_row(thesis, r["algorithm"], r["robot"], r.get("sigma"), int(r.get("iterations_budget", 0)))
