@@ -8,6 +8,9 @@ catkin_python_setup()
 
 catkin_package()
 
+# Nodes run by /usr/bin/python3 see pybullet from the package's venv (see the hook).
+catkin_add_env_hooks(50.path_planning_venv SHELLS sh DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/env-hooks)
+
 # Every executable in scripts/ (test/unit/test_package.py checks that none is missing).
 catkin_install_python(PROGRAMS
   scripts/explorer

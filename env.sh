@@ -16,10 +16,7 @@ unset -f _pp_source
 # so `python3`, `#!/usr/bin/env python3` tools (hztest, publishtest) and our nodes see the same modules.
 export VIRTUAL_ENV="$_pp_root/.venv"
 export PATH="$VIRTUAL_ENV/bin:/usr/bin:$PATH"
-# Nodes start with #!/usr/bin/python3 (the interpreter catkin was built with): let it see the venv too.
-_pp_site=$("$VIRTUAL_ENV/bin/python3" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')
-case ":${PYTHONPATH:-}:" in *":$_pp_site:"*) ;; *) export PYTHONPATH="${PYTHONPATH:+$PYTHONPATH:}$_pp_site" ;; esac
+# Nodes start with #!/usr/bin/python3: the package's catkin env hook (env-hooks/) lets it see the venv.
 export PYENV_VERSION=system
-unset _pp_site
 export PATH_PLANNING_ROOT="$_pp_root"
 unset _pp_root
