@@ -20,10 +20,15 @@ EXPECTED = {  # topic: minimum message count for a run of several sim seconds
 class BagRecordTest(unittest.TestCase):
     def test_bag_topics_and_counts(self):
         output, bag = rospy.get_param("~output"), rospy.get_param("~bag")
+        t0 = time.time() - 60   # files of an earlier run are older than this launch
+
+        def fresh(path):
+            return os.path.isfile(path) and os.path.getmtime(path) > t0
+
         deadline = time.time() + 150
-        while time.time() < deadline and not os.path.isfile(output):
+        while time.time() < deadline and not fresh(output):
             time.sleep(0.2)
-        self.assertTrue(os.path.isfile(output), "the monitor wrote no results")
+        self.assertTrue(fresh(output), "the monitor wrote no results")
         with open(output) as f:
             run = json.load(f)
         self.assertEqual(len(run["records"]), 2, run)
@@ -31,9 +36,9 @@ class BagRecordTest(unittest.TestCase):
         subprocess.run(["rosnode", "kill", "/record"], check=True, timeout=30,
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         deadline = time.time() + 30
-        while time.time() < deadline and (os.path.exists(bag + ".active") or not os.path.isfile(bag)):
+        while time.time() < deadline and (os.path.exists(bag + ".active") or not fresh(bag)):
             time.sleep(0.2)
-        self.assertTrue(os.path.isfile(bag), f"no closed bag at {bag}")
+        self.assertTrue(fresh(bag), f"no closed bag of this run at {bag}")
         info = rosbag.Bag(bag).get_type_and_topic_info().topics
         for topic, minimum in EXPECTED.items():
             self.assertIn(topic, info, f"{topic} missing from the bag; has {sorted(info)}")

@@ -3,7 +3,8 @@
 
 rostest reports SUCCESS with "0 tests" when a test node dies before writing its XML (an exception
 escaping unittest, a node-name clash, an import error). Here every test/*.test must have produced a
-result file, and every test node's rosunit XML must parse and hold at least one test case.
+result file, and every test node's rosunit XML must parse, hold at least one test case and no failure (rostest's own
+XML does not always carry its test nodes' failures).
 Prints one line per rostest and a closing "rostest: N passed, N failed"; exits 1 on any failure.
 """
 import glob
@@ -31,6 +32,15 @@ def check(results_dir, test_dir):
             bad.append("a test node wrote no readable result (it died before reporting)")
         if ", 0 tests" in text:
             bad.append("a test node ran 0 tests")
+        for unit in sorted(glob.glob(os.path.join(results_dir, "rosunit-*.xml"))):
+            if os.path.basename(unit)[len("rosunit-"):-len(".xml")] not in text:
+                continue   # another rostest's test node
+            try:
+                u = ET.parse(unit).getroot()
+            except ET.ParseError:
+                continue   # reported above as "cannot read test result file"
+            if int(u.get("errors", 0)) or int(u.get("failures", 0)):
+                bad.append(f"{os.path.basename(unit)}: {u.get('errors')} errors, {u.get('failures')} failures")
         if bad:
             problems.append(f"{stem}.test: " + "; ".join(bad))
             failed += 1
