@@ -190,16 +190,19 @@ class PlannerNode:
         if result:
             ms.append(mk.path_marker(self.robot, result.path, self.frame))
         self._publish_world(ms)
+        self.pub_plan.publish(self._path_msg(result.path if result else []))
+
+    def _path_msg(self, points) -> Path:
         path = Path()
         path.header.frame_id = self.frame
         path.header.stamp = rospy.Time.now()
-        for x, y in (result.path if result else []):
+        for x, y in points:
             ps = PoseStamped()
             ps.header.frame_id = self.frame
             ps.pose.position.x, ps.pose.position.y = float(x), float(y)
             ps.pose.orientation.w = 1.0
             path.poses.append(ps)
-        self.pub_plan.publish(path)
+        return path
 
     def _animate_growth(self, start, goal, result: PlanResult, frames: int = 20, hz: float = 10.0):
         """Replay the tree/roadmap growing, at most ``hz`` frames a second (after planning: the
@@ -216,16 +219,7 @@ class PlannerNode:
             time.sleep(1.0 / hz)
 
     def _publish_reserved(self, pose):
-        path = Path()
-        path.header.frame_id = self.frame
-        path.header.stamp = rospy.Time.now()
-        for x, y in self.mission.remaining(pose):
-            ps = PoseStamped()
-            ps.header.frame_id = self.frame
-            ps.pose.position.x, ps.pose.position.y = float(x), float(y)
-            ps.pose.orientation.w = 1.0
-            path.poses.append(ps)
-        self.pub_reserved.publish(path)
+        self.pub_reserved.publish(self._path_msg(self.mission.remaining(pose)))
 
     def _publish_result(self, final: bool):
         rec = self.mission.record
