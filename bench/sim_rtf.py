@@ -1,6 +1,8 @@
 #!/usr/bin/python3
 """Real-time factor of the simulator node with rtf:=0 and full sensor rates, for 2, 4, 8 and 16
 robots in worlds/mundo.world, plus the node's peak RSS and its RSS over a long run (flatness).
+The machine may be shared: each row also gives the node's CPU time per sim second as a real-time
+factor ("sim s / node CPU s", less sensitive to other load) and the 1-minute load average.
 
 Starts its own rosmaster on a free port and the real sim node; a subscriber process takes every
 topic (odom, ground truth, joint states, scan, tf, clock) so the node serializes everything, as with
@@ -57,6 +59,13 @@ def rss_kb(pid: int):
     return vals.get("VmRSS", 0), vals.get("VmHWM", 0)
 
 
+def cpu_s(pid: int) -> float:
+    """User + system CPU time of a process (all its threads), s."""
+    with open(f"/proc/{pid}/stat") as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
 def node_pid(proc: subprocess.Popen) -> int:
     """The python process of the node (sim_node may be exec'd directly, so it is the Popen's pid)."""
     return proc.pid
@@ -102,7 +111,7 @@ def run_case(n: int, seconds: float, world: str, long_run: float = 0.0):
         t.linear.x, t.angular.z = 0.15, 0.4 if i % 2 else -0.4
         p.publish(t)
     time.sleep(2.0)  # connections settle
-    w0, s0, m0 = time.time(), latest["sim"], counts["msgs"]
+    w0, s0, m0, c0 = time.time(), latest["sim"], counts["msgs"], cpu_s(node_pid(proc))
     rss_trace = []
     target_wall = seconds
     while True:
@@ -116,7 +125,8 @@ def run_case(n: int, seconds: float, world: str, long_run: float = 0.0):
                 break
         elif el >= target_wall:
             break
-    w1, s1, m1 = time.time(), latest["sim"], counts["msgs"]
+    w1, s1, m1, c1 = time.time(), latest["sim"], counts["msgs"], cpu_s(node_pid(proc))
+    load = os.getloadavg()[0]
     rss, hwm = rss_kb(node_pid(proc))
     proc.send_signal(signal.SIGINT)
     try:
@@ -128,7 +138,7 @@ def run_case(n: int, seconds: float, world: str, long_run: float = 0.0):
     for p in pubs:
         p.unregister()
     return {"n": n, "rtf": (s1 - s0) / (w1 - w0), "msgs_per_s": (m1 - m0) / (w1 - w0), "rss": rss,
-            "hwm": hwm, "trace": rss_trace, "sim": s1}
+            "hwm": hwm, "trace": rss_trace, "sim": s1, "cpu_rtf": (s1 - s0) / max(c1 - c0, 1e-9), "load": load}
 
 
 def main(argv=None):
@@ -152,12 +162,14 @@ def main(argv=None):
             time.sleep(0.1)
         rospy.init_node("sim_rtf_bench", anonymous=True, disable_signals=True)
         print(f"sim node, rtf:=0, physics 240 Hz, odom/joint_states/ground_truth/tf 30 Hz, scan 5 Hz x 360 beams, "
-              f"every topic subscribed; {os.cpu_count()} CPUs")
-        print(f"{'robots':>6} {'rtf (x real time)':>18} {'msgs/s received':>16} {'RSS MB':>8} {'peak RSS MB':>12}")
+              f"/clock 60 Hz (sim time), every topic subscribed; {os.cpu_count()} CPUs")
+        print(f"load average (1, 5, 15 min) at start: {', '.join(f'{v:.2f}' for v in os.getloadavg())}")
+        print(f"{'robots':>6} {'rtf (x real time)':>18} {'sim s/node CPU s':>17} {'msgs/s received':>16} "
+              f"{'RSS MB':>8} {'peak RSS MB':>12} {'load 1 min':>11}")
         for n in args.robots:
             r = run_case(n, args.seconds, args.world)
-            print(f"{r['n']:>6} {r['rtf']:>18.1f} {r['msgs_per_s']:>16.0f} {r['rss'] / 1024:>8.1f} {r['hwm'] / 1024:>12.1f}",
-                  flush=True)
+            print(f"{r['n']:>6} {r['rtf']:>18.1f} {r['cpu_rtf']:>17.1f} {r['msgs_per_s']:>16.0f} {r['rss'] / 1024:>8.1f} "
+                  f"{r['hwm'] / 1024:>12.1f} {r['load']:>11.2f}", flush=True)
         if args.long > 0:
             r = run_case(2, 0, args.world, long_run=args.long)
             trace = r["trace"]

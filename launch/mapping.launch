@@ -13,8 +13,8 @@
   <arg name="growth_window" default="30.0" doc="s: exploration ends when the map grew less than min_growth over this window"/>
   <arg name="min_growth" default="0.5" doc="m² (see growth_window)"/>
   <arg name="max_time" default="600.0" doc="s of sim time after which exploration ends regardless"/>
-  <arg name="publish_tf" default="false"
-       doc="publish the corrected map -> rX/odom; leave false while sim_node publishes its own (perfect) map -> rX/odom, as two publishers of one transform conflict"/>
+  <arg name="publish_tf" default="true"
+       doc="the mapper publishes the corrected map -> rX/odom (the simulator's perfect one is then off); false: the simulator's ground truth"/>
   <arg name="rviz" default="false" doc="start rviz showing /map"/>
 
   <include file="$(find path_planning)/launch/sim.launch">
@@ -22,6 +22,7 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="odom_noise" value="$(arg odom_noise)"/>
     <arg name="serve_map" value="false"/>
+    <arg name="map_tf" value="$(eval not publish_tf)"/>
   </include>
 
   <node pkg="path_planning" type="mapper" name="mapper" output="screen">

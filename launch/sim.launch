@@ -19,6 +19,7 @@
   <arg name="r2_y" default="2.44" doc="r2 spawn y in map, m (thesis launch: 2.44)"/>
   <arg name="r2_yaw" default="0.0" doc="r2 spawn heading in map, rad (thesis launch: 0)"/>
 
+  <arg name="map_tf" default="true" doc="publish map -> rX/odom from ground truth (perfect localization); false when the mapper localizes"/>
   <arg name="serve_map" default="true" doc="serve a map on /map and static_map (map_server format), as the thesis's map_server"/>
   <arg name="map" default="$(find path_planning)/maps/mapa.yaml" doc="the map_server YAML to serve (made by mapping.launch)"/>
 
@@ -36,6 +37,7 @@
     <param name="odom_noise" value="$(arg odom_noise)"/>
     <param name="odom_rate" value="$(arg odom_rate)"/>
     <param name="lidar_rate" value="$(arg lidar_rate)"/>
+    <param name="publish_map_tf" value="$(arg map_tf)"/>
     <rosparam subst_value="true">
       robots:
         - {name: r1, x: $(arg r1_x), y: $(arg r1_y), yaw: $(arg r1_yaw)}

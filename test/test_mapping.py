@@ -9,7 +9,8 @@ import numpy as np
 import rospy
 import rostest
 from geometry_msgs.msg import PoseStamped
-from nav_msgs.msg import MapMetaData, OccupancyGrid
+import tf2_ros
+from nav_msgs.msg import MapMetaData, Odometry, OccupancyGrid
 from nav_msgs.srv import GetMap
 
 from path_planning.mapio import load_map
@@ -40,6 +41,13 @@ class MappingRunTest(unittest.TestCase):
         self.assertGreater(free, 10.0, "m² of free space")
         meta = rospy.wait_for_message("/map_metadata", MapMetaData, timeout=10)
         self.assertEqual((meta.width, meta.height), (400, 400))
+        # the simulator's perfect map -> odom is off: the mapper's corrected one links the robots to map
+        buf = tf2_ros.Buffer()
+        tf2_ros.TransformListener(buf)
+        truth = rospy.wait_for_message("/r1/ground_truth", Odometry, timeout=10).pose.pose.position
+        t = buf.lookup_transform("map", "r1/base_footprint", rospy.Time(0), rospy.Duration(10.0))
+        self.assertEqual(t.header.frame_id, "map")
+        self.assertLess(np.hypot(t.transform.translation.x - truth.x, t.transform.translation.y - truth.y), 0.3)
 
     def test_static_map_serves_the_committed_map(self):
         rospy.wait_for_service("/static/static_map", timeout=30)

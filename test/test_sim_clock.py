@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""rostest: with rtf 1 the sim node's /clock advances at wall speed (within 10 %), and its first
-value is not zero."""
+"""rostest: with rtf 1 the sim node's /clock advances at wall speed (within 10 %), its first
+value is not zero, and it comes at 50 Hz of sim time or more."""
 import time
 import unittest
 
@@ -22,6 +22,8 @@ class SimClockTest(unittest.TestCase):
         self.assertAlmostEqual(rate, 1.0, delta=0.10, msg=f"/clock advances at {rate:.3f} x wall time")
         stamps = [s[1] for s in samples]
         self.assertEqual(stamps, sorted(stamps), "/clock went backwards")
+        hz = (len(w) - 1) / (w[-1][1] - w[0][1])  # messages per second of sim time
+        self.assertGreaterEqual(hz, 50.0, f"/clock at {hz:.1f} Hz of sim time")
 
 
 if __name__ == "__main__":

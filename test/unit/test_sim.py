@@ -112,6 +112,35 @@ def test_wall_stops_robot_and_contact_is_reported():
         assert {c.name for c in s.robot("r1").contacts} == {"Wall_face_x2"}
 
 
+def test_contacts_updated_flags_the_steps_a_contact_begins_or_ends():
+    with make([RobotSpec("r1", 1.5, 1.0, 0.0)]) as sim:
+        flags = []
+        for _ in range(int(3.0 / sim.period)):
+            s = sim.step({"r1": (0.22, 0.0)})
+            flags.append((s.contacts_updated, bool(s.robot("r1").contacts)))
+        sim.teleport("r1", Pose2D(0.0, 0.0, 0.0))  # away from the wall: the contact ends
+        s = sim.step()
+        flags.append((s.contacts_updated, bool(s.robot("r1").contacts)))
+        updated = [k for k, (u, _) in enumerate(flags) if u]
+        assert len(updated) == 2  # began at the wall, ended after the teleport
+        assert flags[updated[0]][1] and not flags[updated[1]][1]
+        assert all(now == flags[k - 1][1] for k, (u, now) in enumerate(flags) if k and not u)
+
+
+def test_batched_rays_match_one_scanner_at_a_time():
+    with make([RobotSpec("r1", 1.0, 0.0, 0.3), RobotSpec("r2", -1.0, 1.0, 2.0)]) as sim:
+        rots, origins = [], []
+        for yaw, x, y in ((0.3, 1.0, 0.0), (2.0, -1.0, 1.0)):
+            c, s = math.cos(yaw), math.sin(yaw)
+            rots.append(np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]))
+            origins.append(np.array([x, y, 0.2]))
+        starts, ends = sim.lidar.rays_batch(np.array(origins), np.array(rots))
+        for k in range(2):
+            s1, e1 = sim.lidar.rays(origins[k], rots[k])
+            np.testing.assert_array_equal(starts[k * 360:(k + 1) * 360], s1)
+            np.testing.assert_array_equal(ends[k * 360:(k + 1) * 360], e1)
+
+
 def test_robots_collide_with_each_other():
     with make([RobotSpec("a", -1.0, -1.0, 0.0), RobotSpec("b", -0.5, -1.0, math.pi)]) as sim:
         s = sim.run(3.0, {"a": (0.2, 0.0), "b": (0.2, 0.0)})

@@ -14,6 +14,7 @@ def test_defaults_are_the_thesis_launch():
     assert [(r.name, r.x, r.y, r.yaw) for r in p.robots] == [("r1", 0.0, 0.0, 0.0), ("r2", 2.11, 2.44, 0.0)]
     assert (p.max_linear, p.max_angular, p.cmd_timeout) == (0.22, 2.84, 0.5)
     assert (p.lidar_beams, p.lidar_range_min, p.lidar_range_max, p.lidar_rate) == (360, 0.12, 3.5, 5.0)
+    assert p.clock_rate >= 50.0 and p.clock_rate <= p.step_rate  # /clock: at least 50 Hz of sim time
 
 
 def test_from_dict_types_and_robots():
@@ -34,6 +35,9 @@ def test_from_dict_types_and_robots():
     ({"robots": []}, ["robots", "empty"]),
     ({"robots": "r1"}, ["robots", "list"]),
     ({"odom_rate": 1000.0}, ["odom_rate", "physics_rate"]),
+    ({"clock_rate": 200.0}, ["clock_rate", "step_rate"]),
+    ({"clock_rate": 0.0}, ["clock_rate", "positive"]),
+    ({"sync_publish": "yes"}, ["sync_publish", "true or false"]),
 ])
 def test_bad_params_name_the_key(d, words):
     with pytest.raises(ParamError) as e:

@@ -3,7 +3,8 @@
 Publishes what a TurtleBot3 in Gazebo gives, per robot ``rX``: ``/rX/odom`` (wheel odometry,
 ``rX/odom → rX/base_footprint``), ``/rX/scan`` (frame ``rX/base_scan``), ``/rX/joint_states``
 (the wheels, for robot_state_publisher), ``/rX/ground_truth`` (in ``map``) and tf
-``rX/odom → rX/base_footprint``; plus ``/clock`` and ``map → rX/odom``. The latter is *perfect
+``rX/odom → rX/base_footprint``; plus ``/clock`` and ``map → rX/odom`` (unless ``~publish_map_tf``
+is false, when a localization node such as the mapper publishes it). The latter is *perfect
 localization*: ground truth composed with the inverse odometry, so ``map → rX/base_footprint`` is
 always the true pose (identity while odometry is exact, since odometry starts at the spawn pose).
 Subscribes ``/rX/cmd_vel`` (saturated to the Burger's limits; the robot stops after ``cmd_timeout``
@@ -13,12 +14,13 @@ without one) and ``/rX/initialpose`` (rviz's 2D Pose Estimate teleports the robo
 """
 from __future__ import annotations
 
+import collections
 import math
-import queue
 import sys
 import threading
 import time
-from typing import Dict, Tuple
+import warnings
+from typing import Dict, Optional, Tuple
 
 import rospy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -49,24 +51,40 @@ def quaternion_to_yaw(q) -> float:
     return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 
 
+def publisher(topic: str, msg_class, queue_size: Optional[int], **kw) -> rospy.Publisher:
+    """A rospy publisher; ``queue_size=None`` is rospy's synchronous mode (serialized and written
+    in publish(), no writer thread per connection), chosen here on purpose: no warning for it."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", SyntaxWarning)
+        return rospy.Publisher(topic, msg_class, queue_size=queue_size, **kw)
+
+
 def read_params() -> SimParams:
     """The node's private parameters as a typed SimParams (unknown keys fail)."""
-    raw = rospy.get_param("~", {})
+    raw = dict(rospy.get_param("~", {}))
+    if "sync_publish" not in raw:
+        # Synchronous publishing is ~4x cheaper but lets a stalled subscriber slow the sim once its
+        # socket buffers fill: worth it only when the sim runs as fast as it can.
+        try:
+            raw["sync_publish"] = float(raw.get("rtf", 1.0)) == 0.0
+        except (TypeError, ValueError):
+            pass   # SimParams names the bad rtf
     return resolve_paths(SimParams.from_dict(raw))
 
 
 class _RobotIO:
     """Preallocated messages and publishers of one robot (messages are reused: rospy serializes
-    synchronously in publish())."""
+    synchronously in publish(), in either publishing mode)."""
 
     def __init__(self, name: str, params: SimParams, lidar):
         self.name = name
         self.odom_frame = f"{name}/odom"
         self.base_frame = f"{name}/base_footprint"
-        self.odom_pub = rospy.Publisher(f"/{name}/odom", Odometry, queue_size=10)
-        self.truth_pub = rospy.Publisher(f"/{name}/ground_truth", Odometry, queue_size=10)
-        self.joints_pub = rospy.Publisher(f"/{name}/joint_states", JointState, queue_size=10)
-        self.scan_pub = rospy.Publisher(f"/{name}/scan", LaserScan, queue_size=5)
+        sync = params.sync_publish
+        self.odom_pub = publisher(f"/{name}/odom", Odometry, None if sync else 10)
+        self.truth_pub = publisher(f"/{name}/ground_truth", Odometry, None if sync else 10)
+        self.joints_pub = publisher(f"/{name}/joint_states", JointState, None if sync else 10)
+        self.scan_pub = publisher(f"/{name}/scan", LaserScan, None if sync else 5)
         self.odom = Odometry()
         self.odom.header.frame_id = self.odom_frame
         self.odom.child_frame_id = self.base_frame
@@ -94,18 +112,30 @@ class _RobotIO:
 
 
 class SimNode:
-    """Runs the simulator loop in the calling thread; ROS callbacks only queue data for it."""
+    """Runs the simulator loop in the calling thread; ROS callbacks only queue data for it.
+
+    Per control period (120 Hz of sim time) the loop steps the core and publishes; /clock goes out
+    every ``clock_every`` periods (``clock_rate``, 60 Hz) and at every odometry or scan tick, before
+    the messages stamped with that time; all robots' transforms go in one TFMessage per odometry
+    tick. With ``sync_publish`` the sim thread writes each message to its subscribers' sockets
+    itself (rospy's queue_size=None): rospy's queued mode hands every message to a writer thread
+    per connection and yields to it (time.sleep(0)), about 100 us per message against 25 us."""
 
     def __init__(self, params: SimParams, sim):
         self.params = params
         self.sim = sim
         self._lock = threading.Lock()
         self._commands: Dict[str, Tuple[float, float]] = {}
-        self._requests: "queue.Queue" = queue.Queue()
-        self.clock_pub = rospy.Publisher("/clock", Clock, queue_size=10)
-        self.tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=100)
+        self._requests: "collections.deque" = collections.deque()  # append/popleft are thread-safe
+        sync = params.sync_publish
+        self.clock_pub = publisher("/clock", Clock, None if sync else 10)
+        self.tf_pub = publisher("/tf", TFMessage, None if sync else 100)
         self.contacts_pub = rospy.Publisher("~contacts", DiagnosticArray, queue_size=10, latch=True)
         self.io = {n: _RobotIO(n, params, sim.lidar) for n in sim.robot_names}
+        # one TFMessage for every robot's map -> odom and odom -> base_footprint, filled in place
+        self._tf = TFMessage([t for n in sim.robot_names for t in
+                              ((self.io[n].tf_map, self.io[n].tf_odom) if params.publish_map_tf else (self.io[n].tf_odom,))])
+        self.clock_every = max(1, int(round(1.0 / (params.clock_rate * sim.period))))
         for n in sim.robot_names:
             rospy.Subscriber(f"/{n}/cmd_vel", Twist, self._on_cmd_vel, callback_args=n, queue_size=1)
             rospy.Subscriber(f"/{n}/initialpose", PoseWithCovarianceStamped, self._on_initialpose,
@@ -113,13 +143,12 @@ class SimNode:
         self.reset_srv = rospy.Service("~reset", Empty, self._on_reset)
         self._clock = Clock()
         self.steps = 0
-        self._last_touching: Dict[str, frozenset] = {}
         self._publish_contacts(None, 0.0)
         rospy.loginfo("sim: %d robot(s) %s in %s (%d walls), rtf %s, physics %.0f Hz, odom %.0f Hz, "
-                      "lidar %.0f Hz; map -> rX/odom is perfect localization",
+                      "lidar %.0f Hz, /clock %.0f Hz (%s publishing); map -> rX/odom is perfect localization",
                       len(sim.robot_names), robots_to_list(params.robots), sim.world.source,
                       len(sim.world.walls), params.rtf or "max", params.physics_rate, params.odom_rate,
-                      params.lidar_rate)
+                      params.lidar_rate, 1.0 / (self.clock_every * sim.period), "synchronous" if sync else "queued")
 
     # --- callbacks (other threads): hand data over -------------------------------------------
 
@@ -134,11 +163,11 @@ class SimNode:
                           self.params.map_frame)
             return
         p = msg.pose.pose
-        self._requests.put(("teleport", name, Pose2D(p.position.x, p.position.y, quaternion_to_yaw(p.orientation)), None))
+        self._requests.append(("teleport", name, Pose2D(p.position.x, p.position.y, quaternion_to_yaw(p.orientation)), None))
 
     def _on_reset(self, _req):
         done = threading.Event()
-        self._requests.put(("reset", None, None, done))
+        self._requests.append(("reset", None, None, done))
         if not done.wait(10.0):
             rospy.logwarn("sim: reset not done within 10 s")
         return EmptyResponse()
@@ -146,11 +175,8 @@ class SimNode:
     # --- main loop --------------------------------------------------------------------------
 
     def _handle_requests(self) -> None:
-        while True:
-            try:
-                kind, name, pose, done = self._requests.get_nowait()
-            except queue.Empty:
-                return
+        while self._requests:
+            kind, name, pose, done = self._requests.popleft()
             if kind == "teleport":
                 try:
                     self.sim.teleport(name, pose)
@@ -171,9 +197,12 @@ class SimNode:
         p = self.params
         wall0, sim0 = time.perf_counter(), self.sim.time
         while not rospy.is_shutdown():
-            self._handle_requests()
-            with self._lock:
-                commands, self._commands = self._commands, {}
+            if self._requests:
+                self._handle_requests()
+            commands = None
+            if self._commands:
+                with self._lock:
+                    commands, self._commands = self._commands, {}
             state = self.sim.step(commands)
             self.steps += 1
             self.publish(state)
@@ -186,24 +215,27 @@ class SimNode:
 
     def publish(self, state) -> None:
         t = state.time
-        stamp = rospy.Time.from_sec(t)
-        self._clock.clock = stamp  # first at one control period: never time 0
-        self.clock_pub.publish(self._clock)
+        stamp = None
+        if state.odom_tick or state.scan_tick or self.steps % self.clock_every == 0 or self.steps == 1:
+            stamp = rospy.Time.from_sec(t)
+            self._clock.clock = stamp  # first at one control period: never time 0
+            self.clock_pub.publish(self._clock)
         if state.odom_tick:
-            transforms = []
             for r in state.robots:
-                transforms.extend(self._publish_odom(r, stamp))
-            self.tf_pub.publish(TFMessage(transforms))
+                self._publish_odom(r, stamp)
+            self.tf_pub.publish(self._tf)
         if state.scan_tick:
             for r in state.robots:
                 io = self.io[r.name]
                 io.scan.header.stamp = stamp
                 io.scan.ranges = r.scan.tolist()
                 io.scan_pub.publish(io.scan)
-        if any(r.new_contacts for r in state.robots) or self._contacts_ended(state):
+        if state.contacts_updated:  # a contact began or ended
             self._publish_contacts(state, t)
 
-    def _publish_odom(self, r, stamp):
+    def _publish_odom(self, r, stamp) -> None:
+        """Fill and publish the robot's odom, ground truth and joint states; fill its two transforms
+        (published by ``publish`` in the one TFMessage)."""
         io = self.io[r.name]
         o, g = r.odom, r.truth
         m = io.odom
@@ -232,22 +264,16 @@ class SimNode:
         tm.header.stamp = stamp
         tm.transform.translation.x, tm.transform.translation.y = corr.x, corr.y
         yaw_to_quaternion(corr.yaw, tm.transform.rotation)
-        return [tm, tf]
 
     # --- contacts ---------------------------------------------------------------------------
-
-    def _contacts_ended(self, state) -> bool:
-        return any(self._last_touching.get(r.name, frozenset()) - r.contacts for r in state.robots)
 
     def _publish_contacts(self, state, t: float) -> None:
         msg = DiagnosticArray()
         msg.header.stamp = rospy.Time.from_sec(t)
-        touching = {}
         for name in self.sim.robot_names:
             r = state.robot(name) if state is not None else None
             contacts = r.contacts if r is not None else frozenset()
             count = r.contact_count if r is not None else 0
-            touching[name] = contacts
             listed = ", ".join(sorted(str(c) for c in contacts))
             st = DiagnosticStatus(level=DiagnosticStatus.WARN if contacts else DiagnosticStatus.OK,
                                   name=name, hardware_id=name,
@@ -256,7 +282,6 @@ class SimNode:
             msg.status.append(st)
             for c in (r.new_contacts if r is not None else ()):
                 rospy.logwarn("%s: contact with %s %s at t=%.2f s (%d so far)", name, c.kind, c.name, t, count)
-        self._last_touching = touching
         self.contacts_pub.publish(msg)
 
 

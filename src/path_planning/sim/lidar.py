@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Optional, Sequence
 
 import numpy as np
@@ -32,17 +33,29 @@ class LidarModel:
     def angles(self) -> np.ndarray:
         return self.angle_min + self.increment * np.arange(self.beams)
 
+    @cached_property
+    def directions(self) -> np.ndarray:
+        """Unit beam directions in the scanner frame (beams × 3), computed once."""
+        a = self.angles()
+        return np.stack([np.cos(a), np.sin(a), np.zeros_like(a)], axis=1)
+
     def rays(self, origin: np.ndarray, rotation: np.ndarray):
         """Ray start and end points (beams × 3 each) in the world, for a scanner at ``origin``
         (3,) with orientation ``rotation`` (3 × 3, scanner → world)."""
-        a = self.angles()
-        local = np.stack([np.cos(a), np.sin(a), np.zeros_like(a)], axis=1)
-        d = local @ rotation.T
+        d = self.directions @ rotation.T
         return origin + self.range_min * d, origin + self.range_max * d
+
+    def rays_batch(self, origins: np.ndarray, rotations: np.ndarray):
+        """``rays`` for n scanners at once: origins (n × 3), rotations (n × 3 × 3); returns start and
+        end points ((n·beams) × 3 each), scanner after scanner."""
+        d = np.matmul(self.directions, np.swapaxes(rotations, 1, 2))  # n × beams × 3
+        o = origins[:, None, :]
+        return (o + self.range_min * d).reshape(-1, 3), (o + self.range_max * d).reshape(-1, 3)
 
     def ranges(self, hit: Sequence[bool], fraction: Sequence[float],
                rng: Optional[np.random.Generator] = None) -> np.ndarray:
-        """Ranges (m, float32) from per-beam hit flags and hit fractions along [range_min, range_max]."""
+        """Ranges (m, float32) from per-beam hit flags and hit fractions along [range_min, range_max].
+        Also takes n × beams arrays (n scanners at once: the noise is drawn scanner after scanner)."""
         hit = np.asarray(hit, dtype=bool)
         r = self.range_min + np.asarray(fraction, dtype=float) * (self.range_max - self.range_min)
         if self.noise > 0.0 and rng is not None:

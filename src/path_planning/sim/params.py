@@ -65,9 +65,18 @@ class SimParams:
     wheel_torque: float = 1.0             # N m, the wheel motors' torque limit (Dynamixel XL430 stall)
     wheel_friction: float = 1.0           # tyre-floor friction coefficient
     map_frame: str = "map"                # the shared world frame (ROS layer only)
+    publish_map_tf: bool = True           # ROS layer only: publish map -> rX/odom (perfect localization);
+                                          #   false when a localization node (the mapper) publishes it
+    clock_rate: float = 60.0              # Hz of sim time: /clock (ROS layer only); a whole number of control
+                                          #   periods apart (rounded), and also at every odometry and scan tick
+    sync_publish: bool = True             # ROS layer only: publish from the sim loop itself (rospy
+                                          #   queue_size=None: no writer-thread hand-off per message, 4x cheaper);
+                                          #   false: rospy's queued publishers (a stalled subscriber only loses
+                                          #   messages instead of slowing the sim once its socket buffers fill);
+                                          #   the node defaults it to (rtf == 0) when the param is not set
 
     def __post_init__(self):
-        for name in ("physics_rate", "odom_rate", "lidar_rate", "step_rate", "lidar_range_min",
+        for name in ("physics_rate", "odom_rate", "lidar_rate", "step_rate", "clock_rate", "lidar_range_min",
                      "lidar_range_max", "max_linear", "max_angular", "cmd_timeout", "wheel_torque"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0):
@@ -85,6 +94,8 @@ class SimParams:
         for rate in ("odom_rate", "lidar_rate", "step_rate"):
             if getattr(self, rate) > self.physics_rate:
                 raise ParamError(f"parameter '{rate}' {getattr(self, rate)} Hz exceeds physics_rate {self.physics_rate} Hz")
+        if self.clock_rate > self.step_rate:
+            raise ParamError(f"parameter 'clock_rate' {self.clock_rate} Hz exceeds step_rate {self.step_rate} Hz")
         if not self.robots:
             raise ParamError("parameter 'robots' is empty: give at least one {name, x, y, yaw}")
         seen = set()

@@ -31,6 +31,7 @@ from path_planning.world import World, load_world
 # implicit cylinders (not convex hulls) for wheels that roll round
 _URDF_FLAGS = pb.URDF_MERGE_FIXED_LINKS | pb.URDF_USE_INERTIA_FROM_FILE | pb.URDF_USE_IMPLICIT_CYLINDER
 SPAWN_TOLERANCE = 1e-3  # m of penetration tolerated at spawn (numerical contact slop)
+_NO_CONTACTS: FrozenSet["Contact"] = frozenset()
 
 
 @dataclass(frozen=True)
@@ -84,6 +85,7 @@ class SimState:
     robots: Tuple[RobotState, ...]
     odom_tick: bool = False
     scan_tick: bool = False
+    contacts_updated: bool = False           # some robot's contacts began or ended this step
 
     def robot(self, name: str) -> RobotState:
         for r in self.robots:
@@ -107,10 +109,14 @@ class _Robot:
     command: Tuple[float, float] = (0.0, 0.0)
     command_time: float = -math.inf
     applied: Tuple[float, float] = (math.nan, math.nan)
+    applied_command: Optional[Tuple[float, float]] = None  # the (v, w) whose wheel targets are set
     contacts: FrozenSet[Contact] = frozenset()
     contact_count: int = 0
     last_odom: Optional[OdomSample] = None
     last_scan: Optional[np.ndarray] = None
+    inertial_inv: Tuple[tuple, tuple] = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))  # link frame in the COM frame
+    joint_list: Sequence[int] = ()  # the wheel joints as pybullet takes them
+    quiet: Optional["RobotState"] = None  # the last state without samples, reused while nothing changes
 
 
 @contextlib.contextmanager
@@ -151,6 +157,9 @@ class Simulator:
         self._robots: List[_Robot] = []
         self._by_name: Dict[str, _Robot] = {}
         self._urdf_tmp = None
+        self._scan_offset = np.array(self.geometry.scan_offset)
+        self._ray_batch_limit = getattr(pb, "MAX_RAY_INTERSECTION_BATCH_SIZE", 16384)
+        self._rays_as_lists = not pb.isNumpyEnabled()  # a pybullet built without numpy takes lists faster
         try:
             self._build(params)
         except BaseException:
@@ -199,12 +208,24 @@ class Simulator:
             odom = WheelOdometry(self.geometry, spawn, (0.0, 0.0), params.odom_noise,
                                  np.random.default_rng([params.seed, 2, i]))
             info = pb.getDynamicsInfo(body, -1, physicsClientId=c)
-            robot = _Robot(spec=spec, body=body, joints=joints, odom=odom, spawn=spawn, inertial=(info[3], info[4]))
+            robot = _Robot(spec=spec, body=body, joints=joints, odom=odom, spawn=spawn, inertial=(info[3], info[4]),
+                           inertial_inv=pb.invertTransform(info[3], info[4]), joint_list=list(joints))
             self._robots.append(robot)
             self._by_name[spec.name] = robot
             self._check_clear(robot, spawn, "spawned")
             self._drive(robot, 0.0, 0.0)
-        self._robot_index = {r.body: i for i, r in enumerate(self._robots)}
+        # (body A, body B) of a contact point -> what each robot involved touches: one dict lookup
+        # per contact point (wheel-ground points, most of them, miss)
+        self._contact_of: Dict[Tuple[int, int], Tuple[Tuple[int, Contact], ...]] = {}
+        for i, r in enumerate(self._robots):
+            for body, wall in self._wall_of_body.items():
+                hit = ((i, Contact("wall", wall)),)
+                self._contact_of[(r.body, body)] = hit
+                self._contact_of[(body, r.body)] = hit
+            for k, other in enumerate(self._robots):
+                if k != i:
+                    self._contact_of[(r.body, other.body)] = ((i, Contact("robot", other.spec.name)),
+                                                              (k, Contact("robot", r.spec.name)))
         pb.performCollisionDetection(physicsClientId=c)
 
     def _check_clear(self, robot: _Robot, pose: Pose2D, verb: str) -> None:
@@ -254,8 +275,7 @@ class Simulator:
     def _link_pose(self, r: _Robot):
         """base_footprint's world pose (pybullet reports the base's centre of mass)."""
         pos, orn = pb.getBasePositionAndOrientation(r.body, physicsClientId=self._cid)
-        inv_pos, inv_orn = pb.invertTransform(*r.inertial)
-        return pb.multiplyTransforms(pos, orn, inv_pos, inv_orn)
+        return pb.multiplyTransforms(pos, orn, *r.inertial_inv)
 
     def _set_link_pose(self, r: _Robot, pos, orn) -> None:
         com = pb.multiplyTransforms(pos, orn, *r.inertial)
@@ -267,8 +287,11 @@ class Simulator:
         """Set the wheel motors: velocity control while moving; at (0, 0) a position hold at the
         current wheel angles, as a stopped Dynamixel holds (pybullet's velocity motor at 0 rad/s
         lets a loaded wheel creep about 0.6 mm/s)."""
+        if (v, w) == robot.applied_command:  # the step loop calls this every control period
+            return
         target = self.geometry.wheel_speeds(v, w)
         if target == robot.applied:
+            robot.applied_command = (v, w)
             return
         c = self._cid
         forces = [self.params.wheel_torque] * 2
@@ -281,6 +304,7 @@ class Simulator:
             pb.setJointMotorControlArray(robot.body, list(robot.joints), pb.VELOCITY_CONTROL,
                                          targetVelocities=list(target), forces=forces, physicsClientId=c)
         robot.applied = target
+        robot.applied_command = (v, w)
 
     def _command(self, robot: _Robot, cmd: Sequence[float]) -> None:
         try:
@@ -299,23 +323,31 @@ class Simulator:
         control period (``physics_rate / step_rate`` physics steps, contacts checked at each), and
         return the state. A robot with no command for ``cmd_timeout`` s stops."""
         p = self.params
-        for name, cmd in (commands or {}).items():
-            self._command(self._robot(name), cmd)
+        if commands:
+            for name, cmd in commands.items():
+                self._command(self._robot(name), cmd)
         now = self.time
+        timeout = p.cmd_timeout
         for r in self._robots:
-            if now - r.command_time > p.cmd_timeout:
+            if now - r.command_time > timeout:
                 r.command = (0.0, 0.0)
             self._drive(r, *r.command)
 
         touching = [set() for _ in self._robots]
+        c, contact_of, step_sim, contact_points = self._cid, self._contact_of, pb.stepSimulation, pb.getContactPoints
         for _ in range(self._substeps):
-            pb.stepSimulation(physicsClientId=self._cid)
-            self._collect_contacts(touching)
+            step_sim(physicsClientId=c)
+            # this physics step's robot-wall and robot-robot contacts (one query for all bodies)
+            for pt in contact_points(physicsClientId=c):
+                hit = contact_of.get((pt[1], pt[2]))
+                if hit is not None:
+                    for i, contact in hit:
+                        touching[i].add(contact)
         self._tick += self._substeps
         t = self.time
         eps = 0.25 * p.dt  # float slack on tick times
 
-        new = self._update_contacts(touching)
+        new, changed = self._update_contacts(touching)
         odom_tick = t + eps >= self._next_odom
         while self._next_odom <= t + eps:
             self._next_odom += 1.0 / p.odom_rate
@@ -329,13 +361,21 @@ class Simulator:
 
         states = []
         for i, r in enumerate(self._robots):
-            odom = truth = None
-            if odom_tick:
-                odom, truth = self._sample(r)
-            states.append(RobotState(name=r.spec.name, odom=odom, truth=truth,
-                                     scan=None if scans is None else scans[i], contacts=r.contacts,
-                                     new_contacts=new[i], contact_count=r.contact_count, command=r.command))
-        return SimState(time=t, robots=tuple(states), odom_tick=odom_tick, scan_tick=scan_tick)
+            if odom_tick or scans is not None or new[i]:
+                odom = truth = None
+                if odom_tick:
+                    odom, truth = self._sample(r)
+                states.append(RobotState(name=r.spec.name, odom=odom, truth=truth,
+                                         scan=None if scans is None else scans[i], contacts=r.contacts,
+                                         new_contacts=new[i], contact_count=r.contact_count, command=r.command))
+                continue
+            q = r.quiet  # nothing sampled and no new contact: reuse the last such state if it still holds
+            if q is None or q.contacts is not r.contacts or q.command != r.command or q.contact_count != r.contact_count:
+                q = r.quiet = RobotState(name=r.spec.name, contacts=r.contacts, contact_count=r.contact_count,
+                                         command=r.command)
+            states.append(q)
+        return SimState(time=t, robots=tuple(states), odom_tick=odom_tick, scan_tick=scan_tick,
+                        contacts_updated=changed)
 
     def run(self, duration: float, commands: Optional[Mapping[str, Sequence[float]]] = None) -> SimState:
         """Step for ``duration`` s of sim time, re-sending ``commands`` every step. Returns the last state."""
@@ -347,14 +387,14 @@ class Simulator:
 
     def _sample(self, r: _Robot) -> Tuple[OdomSample, TruthSample]:
         c = self._cid
-        js = pb.getJointStates(r.body, list(r.joints), physicsClientId=c)
+        js = pb.getJointStates(r.body, r.joint_list, physicsClientId=c)
         angles = (js[0][0], js[1][0])
         speeds = (js[0][1], js[1][1])
         pose = r.odom.update(angles)
         v, w = self.geometry.body_speeds(*speeds)
         odom = OdomSample(pose=pose, v=v, w=w, wheel_angles=angles, wheel_speeds=speeds)
         r.last_odom = odom
-        return odom, self.truth(r.spec.name)
+        return odom, self._truth(r)
 
     def odometry(self, name: str) -> OdomSample:
         """The robot's latest odometry sample (taken at the last odometry tick)."""
@@ -369,64 +409,59 @@ class Simulator:
 
     def truth(self, name: str) -> TruthSample:
         """The robot's ground-truth pose and body speeds now."""
-        r = self._robot(name)
-        c = self._cid
+        return self._truth(self._robot(name))
+
+    def _truth(self, r: _Robot) -> TruthSample:
         pos, orn = self._link_pose(r)
-        lin, ang = pb.getBaseVelocity(r.body, physicsClientId=c)
+        lin, ang = pb.getBaseVelocity(r.body, physicsClientId=self._cid)
         yaw = pb.getEulerFromQuaternion(orn)[2]
         v = lin[0] * math.cos(yaw) + lin[1] * math.sin(yaw)
         return TruthSample(pose=Pose2D(pos[0], pos[1], yaw), v=v, w=ang[2], z=pos[2])
 
-    def _collect_contacts(self, touching: List[set]) -> None:
-        """Add this physics step's robot-wall and robot-robot contacts (one query for all bodies)."""
-        index, walls = self._robot_index, self._wall_of_body
-        for pt in pb.getContactPoints(physicsClientId=self._cid):
-            a, b = pt[1], pt[2]
-            ia, ib = index.get(a), index.get(b)
-            if ia is None and ib is None:
-                continue
-            if ia is not None and ib is not None:
-                touching[ia].add(Contact("robot", self._robots[ib].spec.name))
-                touching[ib].add(Contact("robot", self._robots[ia].spec.name))
-            elif ia is not None and b in walls:
-                touching[ia].add(Contact("wall", walls[b]))
-            elif ib is not None and a in walls:
-                touching[ib].add(Contact("wall", walls[a]))
-
-    def _update_contacts(self, touching: List[set]) -> List[FrozenSet[Contact]]:
-        """Contacts during the last control period; a contact event is one that was not there before."""
+    def _update_contacts(self, touching: List[set]) -> Tuple[List[FrozenSet[Contact]], bool]:
+        """Contacts during the last control period; a contact event is one that was not there before.
+        Returns the new contacts per robot and whether any robot's set of contacts changed."""
         new_all = []
+        changed = False
         for r, now in zip(self._robots, touching):
+            if now == r.contacts:  # the usual case: unchanged (mostly empty); keep the same frozenset
+                new_all.append(_NO_CONTACTS)
+                continue
+            changed = True
             now = frozenset(now)
             new = now - r.contacts
             r.contact_count += len(new)
             r.contacts = now
-            new_all.append(frozenset(new))
-        return new_all
+            new_all.append(new)
+        return new_all, changed
 
     def _scan_all(self) -> List[np.ndarray]:
-        """One rayTestBatch for every robot's scanner."""
+        """One rayTestBatch for every robot's scanner; rays built and results converted with numpy."""
         c = self._cid
-        starts, ends = [], []
-        off = np.array(self.geometry.scan_offset)
-        for r in self._robots:
+        n_robots = len(self._robots)
+        origins = np.empty((n_robots, 3))
+        rots = np.empty((n_robots, 3, 3))
+        for k, r in enumerate(self._robots):
             pos, orn = self._link_pose(r)
-            rot = np.array(pb.getMatrixFromQuaternion(orn)).reshape(3, 3)
-            s, e = self.lidar.rays(np.array(pos) + rot @ off, rot)
-            starts.append(s)
-            ends.append(e)
-        n = self.lidar.beams
-        starts = np.concatenate(starts)
-        ends = np.concatenate(ends)
-        results = []
-        limit = pb.MAX_RAY_INTERSECTION_BATCH_SIZE if hasattr(pb, "MAX_RAY_INTERSECTION_BATCH_SIZE") else 16384
-        for k in range(0, len(starts), limit):
-            results.extend(pb.rayTestBatch(starts[k:k + limit].tolist(), ends[k:k + limit].tolist(),
-                                           numThreads=1, physicsClientId=c))
-        hit = np.fromiter((res[0] >= 0 for res in results), dtype=bool, count=len(results))
-        frac = np.fromiter((res[2] for res in results), dtype=float, count=len(results))
-        return [self.lidar.ranges(hit[i * n:(i + 1) * n], frac[i * n:(i + 1) * n], self._rng_lidar)
-                for i in range(len(self._robots))]
+            origins[k] = pos
+            rots[k] = np.reshape(pb.getMatrixFromQuaternion(orn), (3, 3))
+        origins += rots @ self._scan_offset
+        starts, ends = self.lidar.rays_batch(origins, rots)
+        if self._rays_as_lists:  # pragma: no cover
+            starts, ends = starts.tolist(), ends.tolist()
+        limit = self._ray_batch_limit
+        if len(starts) <= limit:
+            results = pb.rayTestBatch(starts, ends, numThreads=1, physicsClientId=c)
+        else:
+            results = []
+            for k in range(0, len(starts), limit):
+                results.extend(pb.rayTestBatch(starts[k:k + limit], ends[k:k + limit], numThreads=1,
+                                               physicsClientId=c))
+        count = len(results)
+        hit = np.fromiter((res[0] >= 0 for res in results), dtype=bool, count=count)
+        frac = np.fromiter((res[2] for res in results), dtype=float, count=count)
+        shape = (n_robots, self.lidar.beams)
+        return list(self.lidar.ranges(hit.reshape(shape), frac.reshape(shape), self._rng_lidar))
 
     # --- teleport and reset ------------------------------------------------------------------
 
@@ -447,7 +482,7 @@ class Simulator:
         angles = tuple(pb.getJointState(r.body, j, physicsClientId=c)[0] for j in r.joints)
         r.odom.reset(pose, angles)
         r.command, r.command_time = (0.0, 0.0), -math.inf
-        r.applied = (math.nan, math.nan)
+        r.applied, r.applied_command = (math.nan, math.nan), None
         self._drive(r, 0.0, 0.0)
 
     def _place(self, r: _Robot, pose: Pose2D) -> None:
@@ -468,7 +503,8 @@ class Simulator:
             r.odom.reset(r.spawn, angles)
             r.command, r.command_time = (0.0, 0.0), -math.inf
             r.contacts, r.contact_count = frozenset(), 0
-            r.applied = (math.nan, math.nan)
+            r.applied, r.applied_command = (math.nan, math.nan), None
+            r.quiet = None
             self._drive(r, 0.0, 0.0)
         pb.performCollisionDetection(physicsClientId=self._cid)
 
