@@ -9,7 +9,7 @@ catkin_python_setup()
 catkin_package()
 
 # Nodes run by /usr/bin/python3 see pybullet from the package's venv (see the hook).
-catkin_add_env_hooks(50.path_planning_venv SHELLS sh DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/env-hooks)
+catkin_add_env_hooks(50.${PROJECT_NAME}_venv SHELLS sh DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/env-hooks)
 
 # Every executable in scripts/ (test/unit/test_package.py checks that none is missing).
 catkin_install_python(PROGRAMS
@@ -28,6 +28,9 @@ catkin_install_python(PROGRAMS
 
 install(DIRECTORY launch maps params rviz urdf worlds
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
+)
+install(PROGRAMS menuTesis.sh
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 
 if(CATKIN_ENABLE_TESTING)

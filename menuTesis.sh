@@ -14,10 +14,17 @@
 set -u
 
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-set +u
-if ! source "$ROOT/env.sh"; then exit 2; fi
-set -u
-RESULTS="${PATH_PLANNING_RESULTS:-$ROOT/results}"
+if [ -f "$ROOT/env.sh" ]; then          # in the source tree; installed, the caller's environment is used
+  set +u
+  if ! source "$ROOT/env.sh"; then exit 2; fi
+  set -u
+  PRUEBAS=("python3" "$ROOT/scripts/pruebas")
+  RESULTS_DEFAULT="$ROOT/results"
+else
+  PRUEBAS=("rosrun" "path_planning" "pruebas")
+  RESULTS_DEFAULT="${ROS_HOME:-$HOME/.ros}/path_planning/results"
+fi
+RESULTS="${PATH_PLANNING_RESULTS:-$RESULTS_DEFAULT}"
 mkdir -p "$RESULTS"
 
 PRUEBA="" ALG="" OBST="" SEED=1 ITER="" ITER_R1="" ITER_R2="" SIGMA_R1="" SIGMA_R2=""
@@ -88,7 +95,7 @@ run_once() {
   # shellcheck disable=SC2206
   [ -n "$META_R2" ] && args+=(--meta-r2 $META_R2)
   local launch_args
-  launch_args=$(python3 "$ROOT/scripts/pruebas" launch-args "${args[@]}") || return 2
+  launch_args=$("${PRUEBAS[@]}" launch-args "${args[@]}") || return 2
   local run_id
   run_id="prueba${prueba}-${alg}-$(date +%Y%m%d-%H%M%S)-s${seed}"
   LAST_JSON="$RESULTS/$run_id.json"
@@ -122,7 +129,7 @@ run_once() {
     tail -15 "$log" >&2
     return 1
   fi
-  python3 "$ROOT/scripts/pruebas" table "$LAST_JSON"
+  "${PRUEBAS[@]}" table "$LAST_JSON"
   grep -E "refused|no path|NO_PATH" "$log" | sed 's/^/  /' | head -4
   return 0
 }
@@ -141,9 +148,9 @@ run_test() {
     [ "$PLOT" = true ] && sum+=(--plot "$RESULTS/prueba${prueba}-${alg}-$(date +%Y%m%d-%H%M%S).png")
     if [ "$TRIALS" -gt 1 ]; then
       echo
-      python3 "$ROOT/scripts/pruebas" "${sum[@]}"
+      "${PRUEBAS[@]}" "${sum[@]}"
     else
-      python3 "$ROOT/scripts/pruebas" "${sum[@]}" | grep '^grafico:'
+      "${PRUEBAS[@]}" "${sum[@]}" | grep '^grafico:'
     fi
   fi
   echo "CSV: $RESULTS/runs.csv"
@@ -283,7 +290,7 @@ run_mapping() {
   wait "$LAUNCH_PID" 2>/dev/null
   LAUNCH_PID=""
   grep -E "saved|routes done|mapped" "$log" | sed 's/^.*\]: //' | tail -3
-  echo "Mapa: $ROOT/maps/mapa.pgm, $ROOT/maps/mapa.yaml"
+  echo "Mapa: $(rospack find path_planning)/maps/mapa.pgm y mapa.yaml"
 }
 
 if [ "$MAPEO" = true ]; then

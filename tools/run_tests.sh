@@ -10,11 +10,10 @@ export ROS_HOME="$BUILD/ros_home" ROS_LOG_DIR="$BUILD/ros_home/log"
 rc=0
 
 if [ "$what" = all ] || [ "$what" = lint ]; then
-  # Linted through a link named path_planning: the clone's own folder name need not be.
+  # A clone's folder need not be named path_planning: that one check is ignored.
   echo "== catkin_lint"
-  lint_dir=$(mktemp -d); ln -s "$ROOT" "$lint_dir/path_planning"
-  out=$(catkin_lint -W2 --strict -q "$lint_dir/path_planning" 2>&1) || { echo "$out" | grep -v -E 'rosdep|unknown dependencies'; echo "catkin_lint found problems"; rc=1; }
-  rm -rf "$lint_dir"
+  out=$(catkin_lint -W2 --strict -q --ignore package_path_name "$ROOT" 2>&1) \
+    || { echo "$out" | grep -v -E 'rosdep|unknown dependencies'; echo "catkin_lint found problems"; rc=1; }
 fi
 
 if [ "$what" = all ] || [ "$what" = unit ]; then
