@@ -149,7 +149,7 @@ class PlannerNode:
         for st in msg.status:
             if st.name.split("/")[-1] == self.robot or st.hardware_id == self.robot:
                 for kv in st.values:
-                    if kv.key in ("count", "contacts", "total"):
+                    if kv.key == "count":
                         try:
                             total = int(kv.value)
                         except ValueError:
