@@ -33,6 +33,8 @@ class BagRecordTest(unittest.TestCase):
             run = json.load(f)
         self.assertEqual(len(run["records"]), 2, run)
         time.sleep(1.0)   # the last result messages reach the recorder
+        nodes = subprocess.run(["rosnode", "list"], stdout=subprocess.PIPE, text=True, timeout=30).stdout.split()
+        self.assertIn("/record", nodes, f"the recorder is not running (can it write {bag}?)")
         subprocess.run(["rosnode", "kill", "/record"], check=True, timeout=30,
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         deadline = time.time() + 30
