@@ -12,19 +12,17 @@ from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence
 
 import numpy as np
-import yaml
 
 from path_planning.params import PlannerParams, load_params
 from path_planning.planners import make_checker, plan
 from path_planning.world import build_world, package_root
+from path_planning.yamlfile import read_mapping
 
 ROBOTS = ("r1", "r2")
 
 
 def load_pruebas(path: Optional[str] = None) -> dict:
-    path = path or os.path.join(package_root(), "params", "pruebas.yaml")
-    with open(path) as f:
-        return yaml.safe_load(f)
+    return read_mapping(path or os.path.join(package_root(), "params", "pruebas.yaml"), ValueError, "tests file")
 
 
 @dataclass

@@ -16,7 +16,7 @@ import os
 from dataclasses import dataclass, field, fields, replace
 from typing import Any, Mapping, Optional, Tuple
 
-import yaml
+from .yamlfile import read_mapping
 
 ALGORITHMS = ("rrt", "prm", "visibility")
 EXTRACTIONS = ("astar", "thesis")
@@ -182,15 +182,7 @@ def load_params(path: Optional[str] = None) -> PlannerParams:
     if path is None:
         from .world import package_root
         path = os.path.join(package_root(), "params", "planner.yaml")
-    if not os.path.isfile(path):
-        raise ParamError(f"parameter file not found: {path}")
-    try:
-        with open(path) as f:
-            data = yaml.safe_load(f) or {}
-    except yaml.YAMLError as exc:
-        raise ParamError(f"{path}: malformed YAML: {exc}") from None
-    if not isinstance(data, Mapping):
-        raise ParamError(f"{path}: expected a mapping of parameters")
+    data = read_mapping(path, ParamError, "parameter file")
     try:
         return PlannerParams.from_dict(data)
     except ParamError as exc:

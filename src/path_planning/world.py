@@ -13,7 +13,8 @@ from dataclasses import dataclass, field, replace
 from typing import Dict, Iterable, List, Optional, Sequence, Tuple
 
 import numpy as np
-import yaml
+
+from path_planning.yamlfile import read_mapping
 
 DEFAULT_BOUNDS = (-6.0, 6.0, -6.0, 6.0)
 
@@ -220,13 +221,7 @@ class ObstacleCatalog:
 
     @classmethod
     def load(cls, path: str) -> "ObstacleCatalog":
-        if not os.path.isfile(path):
-            raise WorldError(f"obstacle file not found: {path}")
-        try:
-            with open(path) as f:
-                data = yaml.safe_load(f) or {}
-        except yaml.YAMLError as exc:
-            raise WorldError(f"{path}: malformed YAML: {exc}") from None
+        data = read_mapping(path, WorldError, "obstacle file")
         obstacles = {}
         for name, o in (data.get("obstacles") or {}).items():
             try:
