@@ -64,6 +64,8 @@ class SimParams:
     cmd_timeout: float = 0.5              # s of sim time without a command before the robot stops
     wheel_torque: float = 1.0             # N m, the wheel motors' torque limit (Dynamixel XL430 stall)
     wheel_friction: float = 1.0           # tyre-floor friction coefficient
+    wheel_acceleration: float = 20.0      # rad/s^2, the wheel motors' acceleration ramp (0.66 m/s^2 at the
+                                          #   tyre: a step at the stall torque spins the tyres, 10 % odometry drift)
     map_frame: str = "map"                # the shared world frame (ROS layer only)
     publish_map_tf: bool = True           # ROS layer only: publish map -> rX/odom (perfect localization);
                                           #   false when a localization node (the mapper) publishes it
@@ -77,7 +79,8 @@ class SimParams:
 
     def __post_init__(self):
         for name in ("physics_rate", "odom_rate", "lidar_rate", "step_rate", "clock_rate", "lidar_range_min",
-                     "lidar_range_max", "max_linear", "max_angular", "cmd_timeout", "wheel_torque"):
+                     "lidar_range_max", "max_linear", "max_angular", "cmd_timeout", "wheel_torque",
+                     "wheel_acceleration"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0):
                 raise ParamError(f"parameter '{name}' must be a positive number, got {v!r}")

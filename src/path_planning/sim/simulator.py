@@ -284,18 +284,27 @@ class Simulator:
     # --- commands ----------------------------------------------------------------------------
 
     def _drive(self, robot: _Robot, v: float, w: float) -> None:
-        """Set the wheel motors: velocity control while moving; at (0, 0) a position hold at the
+        """Set the wheel motors: velocity control while moving, the wheel speeds ramped at
+        ``wheel_acceleration`` (as the Burger's motors' acceleration profile: a step in speed at the
+        stall torque spins the tyres, and odometry counts the slip); at rest a position hold at the
         current wheel angles, as a stopped Dynamixel holds (pybullet's velocity motor at 0 rad/s
         lets a loaded wheel creep about 0.6 mm/s)."""
         if (v, w) == robot.applied_command:  # the step loop calls this every control period
             return
         target = self.geometry.wheel_speeds(v, w)
+        current = (0.0, 0.0) if math.isnan(robot.applied[0]) else robot.applied
+        delta = max(abs(target[0] - current[0]), abs(target[1] - current[1]))
+        limit = self.params.wheel_acceleration * self.period
+        if delta > limit:  # one ramp step, both wheels scaled together
+            k = limit / delta
+            target = (current[0] + k * (target[0] - current[0]), current[1] + k * (target[1] - current[1]))
+        reached = delta <= limit
         if target == robot.applied:
-            robot.applied_command = (v, w)
+            robot.applied_command = (v, w) if reached else None
             return
         c = self._cid
         forces = [self.params.wheel_torque] * 2
-        if v == 0.0 and w == 0.0:
+        if target == (0.0, 0.0):
             angles = [s[0] for s in pb.getJointStates(robot.body, list(robot.joints), physicsClientId=c)]
             pb.setJointMotorControlArray(robot.body, list(robot.joints), pb.POSITION_CONTROL,
                                          targetPositions=angles, targetVelocities=[0.0, 0.0],
@@ -304,7 +313,7 @@ class Simulator:
             pb.setJointMotorControlArray(robot.body, list(robot.joints), pb.VELOCITY_CONTROL,
                                          targetVelocities=list(target), forces=forces, physicsClientId=c)
         robot.applied = target
-        robot.applied_command = (v, w)
+        robot.applied_command = (v, w) if reached else None
 
     def _command(self, robot: _Robot, cmd: Sequence[float]) -> None:
         try:
