@@ -13,29 +13,40 @@ import numpy as np
 from path_planning.control import ControllerParams, PathFollower
 from path_planning.coordination import Coordinator, CoordinationParams, Peer, parked_obstacles, remaining_path
 from path_planning.metrics import RunRecord
+from path_planning.obstacle_layer import ObstacleLayer
 from path_planning.params import PlannerParams
 from path_planning.planners import make_checker, plan
 from path_planning.planners.result import PlanResult, Status
+from path_planning.watchdog import ProgressWatchdog, Verdict, WatchdogParams
 from path_planning.world import World
+
+SETTLED_SPEED = 0.005   # m/s: below this for SETTLE_TIME the robot is at rest and its goal error final
+SETTLE_TIME = 0.3       # s (sim)
 
 
 class State(enum.Enum):
     IDLE = "idle"          # no goal yet, or the last goal was refused / not reachable
     DRIVING = "driving"
     ARRIVED = "arrived"
+    ABORTED = "aborted"    # the watchdog gave up, or a new obstacle left no way round: robot stopped
 
 
 class Mission:
     """Plan and follow for one robot.
 
     ``plan_to(goal, pose)`` plans (the result's status says whether the goal was accepted);
-    ``tick(pose, peers, dt)`` returns the (u, w) command at the control rate.
+    ``tick(pose, peers, dt)`` returns the (u, w) command at the control rate; ``dt`` is the sim time
+    since the last tick. ``layer`` holds what the laser sees that the world lacks (the caller feeds
+    it); a new obstacle on the path makes the robot replan, and the progress ``watchdog`` replans and
+    then aborts a robot that stops getting closer. ``take_outcome()`` is True once per goal, when the
+    result is final (arrived and at rest, or aborted).
     """
 
     def __init__(self, robot: str, world: World, params: PlannerParams, priority: int = 0,
                  controller: Optional[ControllerParams] = None,
                  coordination: Optional[CoordinationParams] = None,
-                 replan_after: float = 3.0, retries: int = 0, log: Callable[[str], None] = lambda s: None):
+                 replan_after: float = 3.0, retries: int = 0, log: Callable[[str], None] = lambda s: None,
+                 watchdog: Optional[WatchdogParams] = None):
         self.robot = robot
         self.world = world
         self.params = params
@@ -53,10 +64,21 @@ class Mission:
         self._blocked_time = 0.0
         self._last_pose: Optional[np.ndarray] = None
         self._plans = 0
+        self.layer = ObstacleLayer(world)
+        self.watchdog = ProgressWatchdog(watchdog or WatchdogParams())
+        self._layer_seen = self.layer.version
+        self._settle = 0.0
+        self._final = False     # the current goal's result is final
+        self._taken = False     # ... and take_outcome() has said so
 
     # -- planning ------------------------------------------------------------------------------------
-    def plan_to(self, goal: Sequence[float], pose: Sequence[float], extra_obstacles=(), run_id: str = "") -> PlanResult:
-        """Plan from ``pose`` to ``goal``; on success the robot starts driving, else it stays put."""
+    def plan_to(self, goal: Sequence[float], pose: Sequence[float], extra_obstacles=(), run_id: str = "",
+                replan: bool = False) -> PlanResult:
+        """Plan from ``pose`` to ``goal`` around the world, ``extra_obstacles`` and the layer's; on
+        success the robot starts driving, else it stays put (``replan``: a new path for the same goal,
+        counted in the same run's record)."""
+        extra_obstacles = list(extra_obstacles) + self.layer.boxes(exclude=pose, exclude_radius=0.15)
+        self._layer_seen = self.layer.version
         world = self.world.with_boxes(extra_obstacles) if extra_obstacles else self.world
         checker = make_checker(world, self.params) if extra_obstacles else self.checker
         params = self.params
@@ -74,7 +96,7 @@ class Mission:
                 params = replace(params, seed=self.params.seed + 1000 * attempts)
             result = plan(world, start, (float(goal[0]), float(goal[1])), params, checker=checker)
             attempts += 1
-        replanning = self.record is not None and self.state == State.DRIVING and extra_obstacles
+        replanning = self.record is not None and self.state == State.DRIVING and replan
         if not replanning:
             self.record = RunRecord(run_id=run_id, robot=self.robot, algorithm=params.algorithm,
                                     seed=result.seed, sigma=params.rrt.sigma if params.algorithm == "rrt" else None,
@@ -91,6 +113,8 @@ class Mission:
             self.state = State.DRIVING
             self._blocked_time = 0.0
             self._last_pose = np.asarray(pose, dtype=float)
+            self._final = self._taken = False
+            self.watchdog.start(self.follower.path.length, recovery=replanning)
         elif not replanning:
             self.state = State.IDLE
             self.follower = None
@@ -111,6 +135,8 @@ class Mission:
     def tick(self, pose: Sequence[float], peers: Dict[str, Peer], dt: float):
         """(u, w) for this control step; drives the state machine and the run's driving columns."""
         pose = np.asarray(pose, dtype=float)
+        if self.state == State.ARRIVED and not self._final:
+            self._settling(pose, dt)
         if self.state != State.DRIVING or self.follower is None:
             return 0.0, 0.0
         rec = self.record
@@ -126,11 +152,19 @@ class Mission:
                 return 0.0, 0.0
         else:
             self._blocked_time = 0.0
+        if self.layer.version != self._layer_seen and not self._check_layer(pose):
+            return 0.0, 0.0
+        rest = remaining_path(self.follower.path.points, pose)
+        verdict = self.watchdog.update(float(np.sum(np.linalg.norm(np.diff(rest, axis=0), axis=1))), dt,
+                                       waiting=scale == 0.0)
+        if verdict != Verdict.OK and not self._recover(pose, verdict):
+            return 0.0, 0.0
         cmd = self.follower.step(pose, dt, speed_scale=scale)
         if cmd.done:
             self.state = State.ARRIVED
             rec.arrived = True
             rec.goal_error = self.follower.goal_error(pose)
+            self._settle = 0.0
             return 0.0, 0.0
         rec.goal_error = self.follower.goal_error(pose)
         return cmd.u, cmd.w
@@ -141,6 +175,59 @@ class Mission:
         self.log(f"{self.robot}: blocked by parked {self.coordinator.blocked_by_parked} for "
                  f"{self._blocked_time:.1f} s, replanning around it")
         self._blocked_time = 0.0
-        r = self.plan_to(self.goal, pose, extra_obstacles=boxes)
+        r = self.plan_to(self.goal, pose, extra_obstacles=boxes, replan=True)
         if not r:
             self.log(f"{self.robot}: no way around the parked robot ({r.reason}); waiting")
+
+    # -- faults --------------------------------------------------------------------------------------
+    def _check_layer(self, pose) -> bool:
+        """The layer changed: replan if a new obstacle is on the path. False when the robot aborted."""
+        self._layer_seen = self.layer.version
+        boxes = self.layer.boxes(exclude=pose, exclude_radius=0.15)
+        rest = self.remaining(pose)
+        name = self.layer.blocking(rest, self.params.clearance * 0.9, boxes, skip=self.params.clearance)
+        if name is None:
+            return True
+        self.log(f"{self.robot}: obstacle {name} (not in the world file) on my path, replanning around it")
+        return self._replan(pose, f"obstacle {name} on the path")
+
+    def _recover(self, pose, verdict: Verdict) -> bool:
+        """The watchdog fired: replan (RECOVER) or give up (ABORT). False when the robot aborted."""
+        if verdict == Verdict.ABORT:
+            self.abort(self.watchdog.reason)
+            return False
+        self.log(f"{self.robot}: {self.watchdog.reason}; recovery: replanning from here with what the laser sees")
+        return self._replan(pose, self.watchdog.reason)
+
+    def _replan(self, pose, why: str) -> bool:
+        r = self.plan_to(self.goal, pose, replan=True)
+        if not r:
+            self.abort(f"{why}, and no way round: {r.reason or r.status.value}")
+            return False
+        return True
+
+    def abort(self, reason: str) -> None:
+        """Give the goal up: the robot stops and the record says why."""
+        self.state = State.ABORTED
+        self._final = True
+        if self.record is not None:
+            self.record.status, self.record.reason = "ABORTED", reason
+            if self._last_pose is not None and self.follower is not None:
+                self.record.goal_error = self.follower.goal_error(self._last_pose)
+        self.log(f"{self.robot}: ABORTED: {reason}")
+
+    def _settling(self, pose, dt: float) -> None:
+        """After arrival: the goal error is taken once the robot has come to rest."""
+        moved = float(np.hypot(*(pose[:2] - self._last_pose[:2]))) if self._last_pose is not None else 0.0
+        self._last_pose = pose
+        self.record.goal_error = self.follower.goal_error(pose)
+        self._settle = self._settle + dt if dt > 0 and moved <= SETTLED_SPEED * dt else 0.0
+        if self._settle >= SETTLE_TIME:
+            self._final = True
+
+    def take_outcome(self) -> bool:
+        """True once when the current goal's result became final."""
+        if self._final and not self._taken:
+            self._taken = True
+            return True
+        return False

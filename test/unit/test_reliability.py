@@ -1,0 +1,151 @@
+"""Runs that always end (issue 13): progress watchdog, peer liveness, the laser obstacle layer, and a
+mission that meets a wall its world file lacks (in the pybullet simulator)."""
+import math
+import os
+
+import numpy as np
+import pytest
+
+from path_planning.liveness import Liveness
+from path_planning.mission import Mission, State
+from path_planning.obstacle_layer import ObstacleLayer, ObstacleLayerParams
+from path_planning.params import load_params
+from path_planning.watchdog import ProgressWatchdog, Verdict, WatchdogParams
+from path_planning.world import Box, World, load_world
+
+WORLDS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "worlds")
+
+
+# -- watchdog --------------------------------------------------------------------------------------
+def test_watchdog_recovers_then_aborts_without_progress_and_waiting_does_not_count():
+    w = ProgressWatchdog(WatchdogParams(patience=2.0, progress_distance=0.1, recoveries=1))
+    w.start(5.0)
+    assert all(w.update(5.0 - 0.01 * k, 0.1) == Verdict.OK for k in range(100))  # 1 cm/tick: progress
+    assert all(w.update(4.0, 0.1, waiting=True) == Verdict.OK for _ in range(100))  # yielding: patient
+    verdicts = [w.update(4.0, 0.1) for _ in range(22)]
+    assert Verdict.RECOVER in verdicts and set(verdicts[:10]) == {Verdict.OK}  # after 1-2 s of no progress
+    w.start(4.0, recovery=True)
+    verdicts = [w.update(4.0, 0.1) for _ in range(22)]
+    assert Verdict.ABORT in verdicts and "no progress for 2.0 s" in w.reason and "after 1 replan" in w.reason
+
+
+def test_watchdog_params_are_checked():
+    with pytest.raises(ValueError, match="patience"):
+        WatchdogParams(patience=0)
+    with pytest.raises(ValueError, match="recoveries"):
+        WatchdogParams(recoveries=-1)
+
+
+# -- liveness --------------------------------------------------------------------------------------
+def test_a_peer_goes_silent_after_the_timeout_and_back_when_heard():
+    live = Liveness(timeout=2.0)
+    assert not live.silent("r1", 100.0)          # never heard: still starting
+    live.heard("r1", 10.0)
+    assert not live.silent("r1", 11.9) and live.changes(11.9) == []
+    assert live.silent("r1", 12.5)
+    assert live.changes(12.5) == [("r1", True, 2.5)] and live.changes(13.0) == []
+    live.heard("r1", 13.0)
+    assert live.changes(13.0) == [("r1", False, 0.0)]
+    live.reset(0.5)                               # the clock restarted
+    assert not live.silent("r1", 1.0)
+
+
+# -- obstacle layer ---------------------------------------------------------------------------------
+def scan_of(boxes, sensor, beams=360, max_range=3.5):
+    """Ranges from ``sensor`` (x, y, yaw) to ``boxes``, by ray marching (1 mm)."""
+    world = World(boxes=tuple(boxes))
+    from path_planning.collision import BoxChecker
+    chk = BoxChecker(world, 0.0)
+    ang = sensor[2] + 2 * math.pi * np.arange(beams) / beams
+    r = np.full(beams, np.inf)
+    for k, a in enumerate(ang):
+        s = np.arange(0.12, max_range, 0.002)
+        pts = np.column_stack([sensor[0] + s * math.cos(a), sensor[1] + s * math.sin(a)])
+        hit = np.flatnonzero(chk.distance(pts) <= 0.0)
+        if len(hit):
+            r[k] = s[hit[0]]
+    return r
+
+
+WALL = Box("known", 2.075, 0.0, 0.15, 4.0)
+UNKNOWN = Box("unknown", 1.0, 0.0, 0.15, 1.0)
+
+
+def test_layer_marks_what_the_world_lacks_and_forgets_it_when_seen_free():
+    layer = ObstacleLayer(World(boxes=(WALL,)), ObstacleLayerParams(hits=2, clear_after=2))
+    inc = 2 * math.pi / 360
+    known_only = scan_of([WALL], (0.0, 0.0, 0.0))
+    with_unknown = scan_of([WALL, UNKNOWN], (0.0, 0.0, 0.0))
+    layer.add_scan((0.0, 0.0, 0.0), known_only, 0.0, inc)
+    assert layer.boxes() == []                                  # the known wall is not news
+    layer.add_scan((0.0, 0.0, 0.0), with_unknown, 0.0, inc)
+    assert layer.boxes() == []                                  # one scan is not enough (noise)
+    layer.add_scan((0.0, 0.0, 0.0), with_unknown, 0.0, inc)
+    boxes = layer.boxes()
+    assert boxes and all(0.85 < b.cx < 1.05 and -0.6 < b.cy < 0.6 for b in boxes)
+    path = np.array([[0.0, 0.0], [1.8 - 0.3, 0.0]])
+    assert layer.blocking(path, 0.3) is not None
+    assert layer.blocking(np.array([[0.0, -1.0], [1.5, -1.0]]), 0.3) is None
+    for _ in range(2):                                          # the obstacle was taken away
+        layer.add_scan((0.0, 0.0, 0.0), known_only, 0.0, inc)
+    assert layer.boxes() == []
+
+
+def test_layer_ignores_other_robots_and_keeps_boxes_dropped_by_hand():
+    layer = ObstacleLayer(World(boxes=(WALL,)), ObstacleLayerParams(hits=1))
+    robot = Box("r2", 1.0, 0.5, 0.14, 0.14)
+    ranges = scan_of([WALL, robot], (0.0, 0.0, 0.0))
+    layer.add_scan((0.0, 0.0, 0.0), ranges, 0.0, 2 * math.pi / 360, others=[(1.0, 0.5)])
+    assert layer.boxes() == []
+    box = layer.add_box(0.5, -0.5)
+    layer.add_scan((0.0, 0.0, 0.0), scan_of([WALL], (0.0, 0.0, 0.0)), 0.0, 2 * math.pi / 360)
+    assert layer.boxes() == [box] and box.size_x == pytest.approx(0.3)
+    with pytest.raises(ValueError):
+        layer.add_box(float("nan"), 0.0)
+
+
+# -- a mission in the simulator, a wall the planner does not know ---------------------------------------
+def run_in_sim(sim_world, goal=(1.5, 0.0), t_max=120.0):
+    pytest.importorskip("pybullet", reason="pybullet is not importable (it comes with the venv: make setup)")
+    from path_planning.sim import RobotSpec, SimParams, resolve_paths
+    from path_planning.sim.simulator import Simulator
+
+    world = load_world(os.path.join(WORLDS, "one_wall.world"))      # the planner's: no unknown wall
+    params = load_params().with_overrides(algorithm="rrt", seed=3, iterations=3000)
+    log = []
+    m = Mission("r1", world, params, watchdog=WatchdogParams(patience=8.0), log=log.append)
+    sp = resolve_paths(SimParams(world=os.path.join(WORLDS, sim_world), robots=(RobotSpec("r1", -1.0, 0.0, 0.0),),
+                                 rtf=0.0))
+    with Simulator(sp) as sim:
+        g = sim.truth("r1").pose
+        assert m.plan_to(goal, (g.x, g.y, g.yaw))
+        dt, t, ox = 0.05, 0.0, sim.geometry.scan_offset[0]
+        steps = int(round(dt / sim.period))
+        while t < t_max and not m.take_outcome():
+            g = sim.truth("r1").pose
+            scan = sim.last_scan("r1")
+            if scan is not None:
+                m.layer.add_scan((g.x + ox * math.cos(g.yaw), g.y + ox * math.sin(g.yaw), g.yaw), scan,
+                                 sim.lidar.angle_min, sim.lidar.increment)
+            u, w = m.tick((g.x, g.y, g.yaw), {}, dt)
+            state = sim.run(dt, {"r1": (u, w)}) if steps > 1 else sim.step({"r1": (u, w)})
+            t += dt
+        contacts = state.robot("r1").contact_count
+    return m, log, contacts, t
+
+
+def test_unknown_wall_is_seen_by_the_laser_and_driven_round_without_contact():
+    m, log, contacts, _ = run_in_sim("one_wall_unknown_wall.world")
+    assert m.state == State.ARRIVED, (m.record.reason, log)
+    assert contacts == 0
+    assert m.record.replans >= 1 and any("not in the world file" in s for s in log)
+    assert m.record.goal_error < 0.08
+
+
+def test_no_way_round_unknown_walls_aborts_with_a_reason():
+    """The goal is in a room closed by walls the planner does not know: the robot looks for a way in
+    (it cannot know there is none before its laser has seen the walls), then gives up with a reason."""
+    m, log, contacts, t = run_in_sim("one_wall_closed.world", t_max=200.0)
+    assert m.state == State.ABORTED and m.record.status == "ABORTED", (t, log)
+    assert "no way round" in m.record.reason or "no progress" in m.record.reason, m.record.reason
+    assert contacts == 0
