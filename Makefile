@@ -3,7 +3,7 @@ SHELL := /bin/bash
 .DEFAULT_GOAL := help
 export PATH := /usr/bin:$(PATH)
 
-.PHONY: help setup test unit rostest integration demo reproduce lint bench clean
+.PHONY: help setup test unit rostest integration demo reproduce lint bench soak clean
 
 help:
 	@echo "make demo    the two-robot thesis test (Prueba 1, RRT then PRM), headless, with its results table"
@@ -12,6 +12,7 @@ help:
 	@echo "make setup   install ROS 1 (Debian packages), the venv (.venv) and the catkin workspace (.catkin_ws)"
 	@echo "make bench   benchmarks (bench/), printing figures; BENCH=planners runs one"
 	@echo "make lint    catkin_lint"
+	@echo "make soak    100 goals over the fleet: arrivals, contacts, stuck runs, RSS per node (GOALS=n)"
 
 setup:
 	@bash tools/setup.sh
@@ -39,6 +40,9 @@ lint: setup
 
 bench: setup
 	@bash tools/bench.sh
+
+soak: setup
+	@source env.sh && python3 tools/soak.py --goals $${GOALS:-100}
 
 clean:
 	rm -rf build .venv .venv-bench .pytest_cache

@@ -32,8 +32,8 @@
   <arg name="r2_x" default="2.0" doc="r2 start x (Prueba 1: 2.0)"/>
   <arg name="r2_y" default="3.0" doc="r2 start y (Prueba 1: 3.0)"/>
   <arg name="r2_yaw" default="0.0" doc="r2 start heading, rad"/>
-  <arg name="goal_r1" default="-2.5 -0.5" doc="r1 goal 'X Y' (Prueba 1: -2.5 -0.5); empty: wait for a 2D Nav Goal"/>
-  <arg name="goal_r2" default="-0.5 -4.0" doc="r2 goal 'X Y' (Prueba 1: -0.5 -4.0); empty: wait for a 2D Nav Goal"/>
+  <arg name="goal_r1" default="-2.5 -0.5" doc="r1 goal 'X Y' (Prueba 1: -2.5 -0.5); none: wait for a 2D Nav Goal (roslaunch drops an empty goal_r1:=)"/>
+  <arg name="goal_r2" default="-0.5 -4.0" doc="r2 goal 'X Y' (Prueba 1: -0.5 -4.0); none: wait for a 2D Nav Goal"/>
 
   <include if="$(arg sim)" file="$(find path_planning)/launch/sim.launch">
     <arg name="world" value="$(arg world)"/>

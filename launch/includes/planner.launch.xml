@@ -2,7 +2,7 @@
   <!-- One robot's planner node, in the robot's namespace. Included once per robot by bringup.launch. -->
   <arg name="robot" doc="robot namespace, e.g. r1"/>
   <arg name="algorithm" default="rrt" doc="rrt | prm"/>
-  <arg name="goal" default="" doc="goal 'X Y' in map, m; empty: wait for a 2D Nav Goal on /ROBOT/move_base_simple/goal"/>
+  <arg name="goal" default="" doc="goal 'X Y' in map, m; none (or empty): wait for a 2D Nav Goal on /ROBOT/move_base_simple/goal"/>
   <arg name="obstacles" default="prueba1" doc="virtual obstacle set of params/obstacles.yaml (prueba1, prueba2:4,1,7, prueba3, prueba3_prm_r1, ...)"/>
   <arg name="seed" default="1" doc="planner seed (the same seed repeats the run exactly)"/>
   <arg name="sigma" default="0.8" doc="RRT step length, m, [0.1, 0.9]"/>

@@ -1,43 +1,48 @@
-"""Peer liveness: a peer that has not announced its path for ``timeout`` s of sim time is silent
-(its planner died or hangs); its reservation no longer holds, and the robots waiting on it treat
-it as parked where it stands. :meth:`changes` reports each transition once, for the log. ROS-free.
+"""Peer liveness: a peer that has not announced its path for ``timeout`` s of sim time *and*
+``wall_timeout`` s of wall time is silent (its planner died or hangs); its reservation no longer
+holds, and the robots waiting on it treat it as parked where it stands. Both clocks, because at
+rtf 0 the simulator runs 20-50x real time: a live planner on a loaded host can miss 2 s of sim time
+between two announcements, but not a second of wall time. :meth:`changes` reports each transition
+once, for the log. ROS-free (the caller passes both times).
 """
 from __future__ import annotations
 
 import math
 from typing import Dict, List, Tuple
 
-DEFAULT_TIMEOUT = 2.0   # s of sim time; peers announce at least every 0.2 s
+DEFAULT_TIMEOUT = 2.0        # s of sim time; peers announce every 0.2 s of sim time
+DEFAULT_WALL_TIMEOUT = 1.0   # s of wall time
 
 
 class Liveness:
-    def __init__(self, timeout: float = DEFAULT_TIMEOUT):
-        if not (math.isfinite(timeout) and timeout > 0):
-            raise ValueError(f"peer timeout={timeout!r} must be a positive number of s")
-        self.timeout = float(timeout)
-        self._last: Dict[str, float] = {}
+    def __init__(self, timeout: float = DEFAULT_TIMEOUT, wall_timeout: float = DEFAULT_WALL_TIMEOUT):
+        for name, v in (("timeout", timeout), ("wall_timeout", wall_timeout)):
+            if not (math.isfinite(v) and v > 0):
+                raise ValueError(f"peer {name}={v!r} must be a positive number of s")
+        self.timeout, self.wall_timeout = float(timeout), float(wall_timeout)
+        self._last: Dict[str, Tuple[float, float]] = {}
         self._silent: Dict[str, bool] = {}
 
-    def heard(self, name: str, t: float) -> None:
-        self._last[name] = float(t)
+    def heard(self, name: str, t: float, wall: float) -> None:
+        self._last[name] = (float(t), float(wall))
 
-    def reset(self, t: float) -> None:
-        """Time restarted (the simulator came back): every peer gets a fresh timeout from ``t``."""
+    def reset(self, t: float, wall: float) -> None:
+        """Time restarted (the simulator came back): every peer gets a fresh timeout from now."""
         for name in self._last:
-            self._last[name] = float(t)
+            self._last[name] = (float(t), float(wall))
 
-    def silent(self, name: str, t: float) -> bool:
-        """True when ``name`` was heard once and not for ``timeout`` s since (never heard: not silent,
-        it may still be starting; its pose alone then says where it is)."""
+    def silent(self, name: str, t: float, wall: float) -> bool:
+        """True when ``name`` was heard once and not since for both timeouts (never heard: not
+        silent, it may still be starting; its pose alone then says where it is)."""
         last = self._last.get(name)
-        return last is not None and t - last > self.timeout
+        return last is not None and t - last[0] > self.timeout and wall - last[1] > self.wall_timeout
 
-    def changes(self, t: float) -> List[Tuple[str, bool, float]]:
-        """(peer, now silent?, seconds since heard) for every peer whose state changed."""
+    def changes(self, t: float, wall: float) -> List[Tuple[str, bool, float]]:
+        """(peer, now silent?, sim seconds since heard) for every peer whose state changed."""
         out = []
         for name, last in self._last.items():
-            now = t - last > self.timeout
+            now = self.silent(name, t, wall)
             if now != self._silent.get(name, False):
                 self._silent[name] = now
-                out.append((name, now, t - last))
+                out.append((name, now, t - last[0]))
         return out

@@ -37,17 +37,18 @@ def test_watchdog_params_are_checked():
 
 
 # -- liveness --------------------------------------------------------------------------------------
-def test_a_peer_goes_silent_after_the_timeout_and_back_when_heard():
-    live = Liveness(timeout=2.0)
-    assert not live.silent("r1", 100.0)          # never heard: still starting
-    live.heard("r1", 10.0)
-    assert not live.silent("r1", 11.9) and live.changes(11.9) == []
-    assert live.silent("r1", 12.5)
-    assert live.changes(12.5) == [("r1", True, 2.5)] and live.changes(13.0) == []
-    live.heard("r1", 13.0)
-    assert live.changes(13.0) == [("r1", False, 0.0)]
-    live.reset(0.5)                               # the clock restarted
-    assert not live.silent("r1", 1.0)
+def test_a_peer_goes_silent_after_both_timeouts_and_back_when_heard():
+    live = Liveness(timeout=2.0, wall_timeout=1.0)
+    assert not live.silent("r1", 100.0, 100.0)           # never heard: still starting
+    live.heard("r1", 10.0, 0.0)
+    assert not live.silent("r1", 11.9, 5.0) and live.changes(11.9, 5.0) == []
+    assert not live.silent("r1", 30.0, 0.5)               # sim far ahead of a live, slow planner
+    assert live.silent("r1", 12.5, 1.5)
+    assert live.changes(12.5, 1.5) == [("r1", True, 2.5)] and live.changes(13.0, 2.0) == []
+    live.heard("r1", 13.0, 2.0)
+    assert live.changes(13.0, 2.0) == [("r1", False, 0.0)]
+    live.reset(0.5, 3.0)                                  # the clock restarted
+    assert not live.silent("r1", 1.0, 3.5)
 
 
 # -- obstacle layer ---------------------------------------------------------------------------------

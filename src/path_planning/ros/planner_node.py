@@ -24,22 +24,29 @@ import numpy as np
 import rospy
 import tf2_ros
 from diagnostic_msgs.msg import DiagnosticArray
-from geometry_msgs.msg import PoseStamped, Twist
+from geometry_msgs.msg import PointStamped, PoseStamped, Twist
 from nav_msgs.msg import Path
+from sensor_msgs.msg import LaserScan
 from std_msgs.msg import String
 from visualization_msgs.msg import MarkerArray
 
 from path_planning.control import ControllerParams
 from path_planning.coordination import CoordinationParams, Peer
+from path_planning.liveness import Liveness
 from path_planning.metrics import append_csv
 from path_planning.mission import Mission, State
 from path_planning.params import ParamError, PlannerParams, load_params
 from path_planning.planners.result import PlanResult
 from path_planning.ros import markers as mk
+from path_planning.ros.faults import TimeGuard
 from path_planning.world import WorldError, build_world, package_root
 
 PLANNER_KEYS = ("algorithm", "iterations", "sigma", "seed", "clearance", "extraction", "smooth",
                 "neighbours", "region", "goal_bias", "goal_radius", "sample_clearance")
+
+
+TF_STALE = 3.0   # s of sim time: an older transform is stale (its publisher stopped; at rtf 0 the sim
+                 # runs 20x real time, so a loaded planner can lag 1 s of sim time)
 
 
 class ConfigError(ValueError):
@@ -82,7 +89,7 @@ class PlannerNode:
         self.rate_hz = controller.rate
 
         self.goal_param = rospy.get_param("~goal", None)
-        if self.goal_param not in (None, "", []):
+        if self.goal_param not in (None, "", [], "none"):   # "none": roslaunch drops an empty name:=
             self.goal_param = self._parse_goal(self.goal_param)
         else:
             self.goal_param = None
@@ -97,8 +104,14 @@ class PlannerNode:
         self.peer_paths: Dict[str, np.ndarray] = {}
         self.contacts_at_start = None
         self.contacts = 0
+        self._contacts_before = 0
         self._goal_lock = threading.Lock()
         self._pending_goal = None
+        self.liveness = Liveness()
+        self._scan = None
+        self._clicked: List[np.ndarray] = []
+        rospy.Subscriber("scan", LaserScan, self._on_scan, queue_size=1)
+        rospy.Subscriber("/clicked_point", PointStamped, self._on_clicked, queue_size=10)
         for other in self.robots:
             if other != self.robot:
                 rospy.Subscriber(f"/{other}/planner/reserved", Path, self._on_peer_path, callback_args=other,
@@ -141,7 +154,19 @@ class PlannerNode:
         with self._goal_lock:
             self._pending_goal = np.array([msg.pose.position.x, msg.pose.position.y])
 
+    def _on_scan(self, msg: LaserScan):
+        self._scan = msg
+
+    def _on_clicked(self, msg: PointStamped):
+        if msg.header.frame_id.strip("/") not in ("", self.frame):
+            rospy.logwarn("%s: clicked point in frame '%s' ignored: the obstacle layer is in '%s'", self.robot,
+                          msg.header.frame_id, self.frame)
+            return
+        with self._goal_lock:
+            self._clicked.append(np.array([msg.point.x, msg.point.y]))
+
     def _on_peer_path(self, msg: Path, name: str):
+        self.liveness.heard(name, rospy.Time.now().to_sec(), time.monotonic())
         pts = np.array([[p.pose.position.x, p.pose.position.y] for p in msg.poses]).reshape(-1, 2)
         self.peer_paths[name] = pts
 
@@ -156,13 +181,20 @@ class PlannerNode:
                             continue
                         if self.contacts_at_start is None:
                             self.contacts_at_start = total
-                        self.contacts = total - self.contacts_at_start
+                        elif total < self.contacts_at_start + self.contacts - self._contacts_before:
+                            # a restarted simulator counts from 0 again: keep what was counted before
+                            self._contacts_before, self.contacts_at_start = self.contacts, 0
+                        self.contacts = self._contacts_before + total - self.contacts_at_start
 
     # -- poses ---------------------------------------------------------------------------------------------
-    def pose_of(self, robot: str) -> Optional[np.ndarray]:
+    def pose_of(self, robot: str, frame: str = "base_footprint", stamp=None) -> Optional[np.ndarray]:
+        """The pose of ``robot``'s ``frame`` in the map at ``stamp`` (default: the latest, None when
+        older than TF_STALE), None when missing."""
         try:
-            t = self.tf_buffer.lookup_transform(self.frame, f"{robot}/base_footprint", rospy.Time(0))
+            t = self.tf_buffer.lookup_transform(self.frame, f"{robot}/{frame}", stamp or rospy.Time(0))
         except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
+            return None
+        if stamp is None and (rospy.Time.now() - t.header.stamp).to_sec() > TF_STALE:
             return None
         tr = t.transform
         return np.array([tr.translation.x, tr.translation.y, _yaw(tr.rotation)])
@@ -253,52 +285,133 @@ class PlannerNode:
         self._publish_plan(start, goal, result)
         self._publish_result(final=not result)
 
+    def _stop(self):
+        self.pub_cmd.publish(Twist())
+
+    def _peers(self, now: float) -> Dict[str, Peer]:
+        """The other robots as the coordinator sees them; a silent one (its planner stopped
+        announcing) is parked where it stands."""
+        wall = time.monotonic()
+        for name, silent, ago in self.liveness.changes(now, wall):
+            if silent:
+                rospy.logwarn("%s: %s went silent (no path announced for %.1f s): its reservation is void, "
+                              "treating it as parked", self.robot, name, ago)
+            else:
+                rospy.loginfo("%s: %s is announcing its path again", self.robot, name)
+        peers = {}
+        for other in self.robots:
+            if other == self.robot:
+                continue
+            opose = self.pose_of(other)
+            if opose is None:
+                continue
+            rem = self.peer_paths.get(other, opose[:2].reshape(1, 2))
+            if self.liveness.silent(other, now, wall):
+                rem = opose[:2].reshape(1, 2)
+            peers[other] = Peer(other, self.robots.index(other), opose, rem, parked=len(rem) <= 1)
+        return peers
+
+    def _sense(self, pose, peers) -> None:
+        """Feed the obstacle layer: the latest scan, and boxes dropped from rviz."""
+        with self._goal_lock:
+            clicked, self._clicked = self._clicked, []
+        for x, y in clicked:
+            if np.hypot(x - pose[0], y - pose[1]) < 0.3:
+                rospy.logwarn("%s: box at (%.2f, %.2f) ignored: it would cover me", self.robot, x, y)
+                continue
+            box = self.mission.layer.add_box(x, y)
+            rospy.loginfo("%s: box %s dropped at (%.2f, %.2f), %.2f m", self.robot, box.name, x, y, box.size_x)
+        msg, self._scan = self._scan, None
+        if msg is None:
+            return
+        sensor = self.pose_of(self.robot, "base_scan", msg.header.stamp)   # all poses when the scan was taken
+        others = [self.pose_of(other, stamp=msg.header.stamp) for other in self.robots if other != self.robot]
+        if sensor is None or any(o is None for o in others):
+            return
+        new = self.mission.layer.add_scan(sensor, msg.ranges, msg.angle_min, msg.angle_increment,
+                                          others=[o[:2] for o in others])
+        if new:
+            rospy.logdebug("%s: laser sees %d new obstacle cell(s) the world lacks, e.g. (%.2f, %.2f)", self.robot,
+                          len(new), *new[0])
+
+    def _resume_after_restart(self):
+        """Time jumped back: the simulator restarted. Hold the robot, forget the old tf, and go on from
+        where the robot now is (the same goal, replanned), or exit non-zero if tf does not return."""
+        self._stop()
+        self.tf_buffer.clear()
+        now = rospy.Time.now().to_sec()
+        self.liveness.reset(now, time.monotonic())
+        pose = self.wait_for_pose()
+        rospy.logwarn("%s: simulator restarted: resuming from (%.2f, %.2f)", self.robot, pose[0], pose[1])
+        if self.mission.state == State.DRIVING:
+            result = self.mission.plan_to(self.mission.goal, pose, replan=True)
+            self._publish_plan(pose[:2], self.mission.goal, result)
+            if not result:
+                self.mission.abort(f"simulator restarted, and no path from the new pose: {result.reason}")
+        return pose
+
     def spin(self):
         pose = self.wait_for_pose()
         self._publish_reserved(pose)
         if self.goal_param is not None:
             self.start_goal(self.goal_param, pose)
         rate = rospy.Rate(self.rate_hz)
-        dt = 1.0 / self.rate_hz
-        last_reserved = 0.0
-        was_driving = False
+        guard = TimeGuard(self.robot, self._stop)
+        last_t = last_reserved = rospy.Time.now().to_sec()
+        stale = False
         while not rospy.is_shutdown():
+            now = rospy.Time.now().to_sec()
+            if guard.jumped_back(now):
+                self._resume_after_restart()
+                last_t = last_reserved = rospy.Time.now().to_sec()
+                rate = rospy.Rate(self.rate_hz)
+                continue
+            dt, last_t = now - last_t, now
             pose = self.pose_of(self.robot)
             if pose is None:
-                rate.sleep()
+                if not stale and self.mission.state == State.DRIVING:
+                    rospy.logwarn("%s: my transform %s -> %s/base_footprint is missing or older than %.1f s: "
+                                  "robot held", self.robot, self.frame, self.robot, TF_STALE)
+                    self._stop()
+                stale = True
+                self._sleep(rate)
                 continue
+            if stale:
+                rospy.loginfo("%s: transform back, going on", self.robot)
+                stale = False
             with self._goal_lock:
                 goal, self._pending_goal = self._pending_goal, None
             if goal is not None:
                 self.start_goal(goal, pose)
-            peers = {}
-            for other in self.robots:
-                if other == self.robot:
-                    continue
-                opose = self.pose_of(other)
-                if opose is None:
-                    continue
-                rem = self.peer_paths.get(other, opose[:2].reshape(1, 2))
-                peers[other] = Peer(other, self.robots.index(other), opose, rem, parked=len(rem) <= 1)
+            peers = self._peers(now)
+            self._sense(pose, peers)
+            was_driving = self.mission.state == State.DRIVING
             u, w = self.mission.tick(pose, peers, dt)
-            driving = self.mission.state == State.DRIVING
-            if driving or was_driving:
+            if was_driving or self.mission.state == State.DRIVING:
                 cmd = Twist()
                 cmd.linear.x, cmd.angular.z = u, w
                 self.pub_cmd.publish(cmd)
-            if was_driving and self.mission.state == State.ARRIVED:
+            if self.mission.take_outcome():
                 rec = self.mission.record
-                rospy.loginfo("%s: arrived at (%.2f, %.2f), goal error %.3f m, drove %.2f m in %.1f s (sim), "
-                              "%d contacts", self.robot, pose[0], pose[1], rec.goal_error, rec.driven_distance,
-                              rec.drive_time_s, self.contacts)
+                if self.mission.state == State.ARRIVED:
+                    rospy.loginfo("%s: arrived at (%.2f, %.2f), goal error %.3f m (at rest), drove %.2f m in %.1f s "
+                                  "(sim), %d contacts", self.robot, pose[0], pose[1], rec.goal_error,
+                                  rec.driven_distance, rec.drive_time_s, self.contacts)
+                else:
+                    rospy.logerr("%s: goal ABORTED at (%.2f, %.2f): %s", self.robot, pose[0], pose[1], rec.reason)
                 self._publish_result(final=True)
                 self._publish_reserved(pose)
-            now = time.time()
-            if driving and now - last_reserved > 0.2:
+            if now - last_reserved >= 0.2:   # also the heartbeat the peers' liveness checks
                 self._publish_reserved(pose)
                 last_reserved = now
-            was_driving = driving
+            self._sleep(rate)
+
+    @staticmethod
+    def _sleep(rate):
+        try:
             rate.sleep()
+        except rospy.ROSTimeMovedBackwardsException:
+            pass   # the loop's jumped_back() reports it and resumes
 
 
 def main():

@@ -9,7 +9,9 @@ localization*: ground truth composed with the inverse odometry, so ``map → rX/
 always the true pose (identity while odometry is exact, since odometry starts at the spawn pose).
 Subscribes ``/rX/cmd_vel`` (saturated to the Burger's limits; the robot stops after ``cmd_timeout``
 without one) and ``/rX/initialpose`` (rviz's 2D Pose Estimate teleports the robot). Service
-``~reset`` (std_srvs/Empty) puts every robot back at its spawn pose. Contacts: ``~contacts``
+``~reset`` (std_srvs/Empty) puts every robot back at its spawn pose. ``/clicked_point``
+(geometry_msgs/PointStamped, rviz's "Publish Point", or ``rostopic pub`` from tests and the menu) drops
+a box there, as the planners' obstacle layers do. Contacts: ``~contacts``
 (diagnostic_msgs/DiagnosticArray, latched, one status per robot with its running count).
 """
 from __future__ import annotations
@@ -24,13 +26,14 @@ from typing import Dict, Optional, Tuple
 
 import rospy
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import PoseWithCovarianceStamped, TransformStamped, Twist
+from geometry_msgs.msg import PointStamped, PoseWithCovarianceStamped, TransformStamped, Twist
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState, LaserScan
 from std_srvs.srv import Empty, EmptyResponse
 from tf2_msgs.msg import TFMessage
 
+from path_planning.obstacle_layer import CLICKED_BOX_SIZE
 from path_planning.sim.params import SimError, SimParams, resolve_paths, robots_to_list
 from path_planning.sim.robot import LEFT_JOINT, RIGHT_JOINT, Pose2D
 from path_planning.world import WorldError
@@ -140,6 +143,7 @@ class SimNode:
             rospy.Subscriber(f"/{n}/cmd_vel", Twist, self._on_cmd_vel, callback_args=n, queue_size=1)
             rospy.Subscriber(f"/{n}/initialpose", PoseWithCovarianceStamped, self._on_initialpose,
                              callback_args=n, queue_size=1)
+        rospy.Subscriber("/clicked_point", PointStamped, self._on_clicked, queue_size=10)
         self.reset_srv = rospy.Service("~reset", Empty, self._on_reset)
         self._clock = Clock()
         self.steps = 0
@@ -165,6 +169,13 @@ class SimNode:
         p = msg.pose.pose
         self._requests.append(("teleport", name, Pose2D(p.position.x, p.position.y, quaternion_to_yaw(p.orientation)), None))
 
+    def _on_clicked(self, msg: PointStamped) -> None:
+        frame = msg.header.frame_id.lstrip("/")
+        if frame not in ("", self.params.map_frame):
+            rospy.logwarn("sim: clicked point in frame '%s' ignored: give it in '%s'", frame, self.params.map_frame)
+            return
+        self._requests.append(("box", None, (msg.point.x, msg.point.y), None))
+
     def _on_reset(self, _req):
         done = threading.Event()
         self._requests.append(("reset", None, None, done))
@@ -185,6 +196,13 @@ class SimNode:
                     rospy.loginfo("%s: teleported to (%.3f, %.3f, %.3f)", name, pose.x, pose.y, pose.yaw)
                 except SimError as exc:
                     rospy.logwarn("%s: teleport refused: %s", name, exc)
+            elif kind == "box":
+                try:
+                    box = self.sim.add_box(pose[0], pose[1], CLICKED_BOX_SIZE)
+                    rospy.loginfo("sim: %s dropped at (%.2f, %.2f), %.2f m square", box, pose[0], pose[1],
+                                  CLICKED_BOX_SIZE)
+                except SimError as exc:
+                    rospy.logwarn("sim: %s", exc)
             elif kind == "reset":
                 self.sim.reset()
                 with self._lock:

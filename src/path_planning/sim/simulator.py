@@ -243,6 +243,30 @@ class Simulator:
             if any(p[8] < -SPAWN_TOLERANCE for p in pts):
                 raise SpawnError(f"{where} overlaps robot '{other.spec.name}'")
 
+    def add_box(self, x: float, y: float, size: float, height: float = 0.3) -> str:
+        """Drop a static box (``size`` m square) at (x, y): a wall for the physics, the lidar and the
+        contacts (rviz's "Publish Point" through the node). SimError, and nothing placed, when it would
+        overlap a robot. Returns its name."""
+        c = self._cid
+        if not (math.isfinite(x) and math.isfinite(y) and size > 0):
+            raise SimError(f"box at ({x}, {y}) size {size}: not a finite point and a positive size")
+        name = f"box_{len(self._wall_of_body) + 1}"
+        half = [size / 2.0, size / 2.0, height / 2.0]
+        shape = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=c)
+        visual = pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=[0.9, 0.8, 0.1, 1],
+                                      physicsClientId=c) if self.params.gui else -1
+        body = pb.createMultiBody(0, shape, visual, basePosition=[x, y, height / 2.0], physicsClientId=c)
+        for r in self._robots:
+            if any(p[8] < -SPAWN_TOLERANCE for p in pb.getClosestPoints(r.body, body, 0.0, physicsClientId=c)):
+                pb.removeBody(body, physicsClientId=c)
+                raise SimError(f"box at ({x:.2f}, {y:.2f}) would overlap robot '{r.spec.name}': not placed")
+        self._wall_of_body[body] = name
+        for i, r in enumerate(self._robots):
+            hit = ((i, Contact("wall", name)),)
+            self._contact_of[(r.body, body)] = hit
+            self._contact_of[(body, r.body)] = hit
+        return name
+
     # --- properties --------------------------------------------------------------------------
 
     @property

@@ -1,0 +1,53 @@
+"""Time faults of a node on /clock: the simulator stopping (no /clock) or restarting (time jumps back).
+
+``TimeGuard`` watches /clock from a wall-clock thread (sim time cannot tell that sim time stopped) and
+says so in the log, once when /clock stops for ``timeout`` s of wall time, every 30 s while it stays
+stopped, and once when it comes back; ``on_stop`` runs when it stops (the planner holds its robot).
+A jump back is reported by :meth:`jumped_back`, called from the node's loop with each tick's time.
+"""
+from __future__ import annotations
+
+import threading
+import time
+from typing import Callable
+
+import rospy
+
+
+class TimeGuard:
+    def __init__(self, name: str, on_stop: Callable[[], None], timeout: float = 2.0):
+        self.name = name
+        self.on_stop = on_stop
+        self.timeout = timeout
+        self.stopped = False
+        self._last = rospy.Time.now().to_sec()
+        self._thread = threading.Thread(target=self._watch, name=f"{name}-clock-guard", daemon=True)
+        self._thread.start()
+
+    def _watch(self) -> None:
+        seen, since, told = self._last, time.monotonic(), 0.0
+        while not rospy.is_shutdown():
+            time.sleep(0.25)
+            now = rospy.Time.now().to_sec()
+            wall = time.monotonic()
+            if now != seen:
+                if self.stopped:
+                    rospy.logwarn("%s: /clock is back at t=%.2f s after %.1f s (wall) without it", self.name, now,
+                                  wall - since)
+                self.stopped = False
+                seen, since = now, wall
+                continue
+            if wall - since >= self.timeout and (not self.stopped or wall - told >= 30.0):
+                rospy.logerr("%s: no /clock for %.1f s (wall), sim time stuck at %.2f s: the simulator stopped or "
+                             "died; robot held until it returns", self.name, wall - since, now)
+                if not self.stopped:
+                    self.on_stop()
+                self.stopped, told = True, wall
+
+    def jumped_back(self, now: float) -> bool:
+        """True (and logged) when ``now`` is earlier than the last tick's time: the simulator restarted."""
+        last, self._last = self._last, now
+        if now < last - 1e-6:
+            rospy.logerr("%s: /clock jumped back from %.2f s to %.2f s: the simulator restarted", self.name, last, now)
+            return True
+        return False
