@@ -1,8 +1,11 @@
 """``plan``: one planning query from the command line, no roscore needed.
 
 Prints the thesis's table row (Algoritmo, # Iteraciones, # Nodos, Distancia [m], Tiempo) or, with
-``--json``, the result as JSON. Exit status: 0 path found, 1 no path, 2 bad input (the message names
-the value). ``--plot out.png`` draws the world, the tree/roadmap and the path (matplotlib, Agg).
+``--json``, the result as JSON. Without ``--algorithm`` it uses the params file's planner (the
+registry's default, which answers every solvable query); the thesis's are ``--algorithm rrt|prm``.
+``--list-planners`` prints every planner with its declared parameters. Exit status: 0 path found,
+1 no path (INFEASIBLE, BUDGET_EXHAUSTED or EXTRACTION_FAILED: the status says which), 2 bad input
+(the message names the value). ``--plot out.png`` draws the world, the tree/roadmap and the path (matplotlib, Agg).
 """
 from __future__ import annotations
 
@@ -14,8 +17,10 @@ from typing import List, Optional
 
 from .collision import BoxChecker, CompositeChecker, GridChecker
 from .mapio import MapError, load_map
-from .params import ALGORITHMS, EXTRACTIONS, ParamError, PlannerParams, load_params, parse_region
-from .planners import plan
+import yaml
+
+from .params import CLOCKS, EXTRACTIONS, ParamError, PlannerParams, load_params, parse_region
+from .planners import plan, registry
 from .planners.result import PlanResult
 from .world import WorldError, build_world, package_root
 
@@ -29,7 +34,9 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="plan", description="Plan a path with the thesis's RRT or PRM, or the optimal reference.")
+    p = _Parser(prog="plan", description="Plan a path with one of the registered planners (the thesis's RRT and "
+                                         "PRM among them), or the optimal reference.")
+    p.add_argument("--list-planners", action="store_true", help="list the planners and their parameters, then exit")
     p.add_argument("--world", help="Gazebo SDF world (default: worlds/mundo.world)")
     p.add_argument("--obstacles", default="prueba1",
                    help="virtual obstacle set of params/obstacles.yaml: prueba1, prueba2:4,1,7, prueba2_all, "
@@ -37,9 +44,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--obstacles-file", help="obstacle catalogue (default: params/obstacles.yaml)")
     p.add_argument("--map", help="map_server YAML: plan on this occupancy grid (plus the virtual obstacles) "
                                  "instead of the SDF walls")
-    p.add_argument("--start", nargs=2, type=float, metavar=("X", "Y"), required=True, help="start [m]")
-    p.add_argument("--goal", nargs=2, type=float, metavar=("X", "Y"), required=True, help="goal [m]")
-    p.add_argument("--algorithm", choices=ALGORITHMS, help="default from the params file (rrt)")
+    p.add_argument("--start", nargs=2, type=float, metavar=("X", "Y"), help="start [m] (required)")
+    p.add_argument("--goal", nargs=2, type=float, metavar=("X", "Y"), help="goal [m] (required)")
+    p.add_argument("--algorithm", choices=registry.names(),
+                   help=f"default from the params file ({registry.DEFAULT}); the thesis's: {', '.join(registry.THESIS)}")
     p.add_argument("--params", help="planner parameter YAML (default: params/planner.yaml)")
     p.add_argument("--sigma", type=float, help="RRT step length [m], 0.1-0.9 (thesis default 0.8)")
     p.add_argument("--iterations", type=int, help="sample budget (default 1000)")
@@ -47,6 +55,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--clearance", type=float, help="clearance from obstacles [m] (default 0.3)")
     p.add_argument("--extraction", choices=EXTRACTIONS, help="path extraction: astar (default) or thesis")
     p.add_argument("--smooth", action="store_true", default=None, help="shortcut-smooth the path")
+    p.add_argument("--time-limit", type=float, metavar="S", help="time budget [s] (with the iteration budget: "
+                                                                   "whichever ends first)")
+    p.add_argument("--clock", choices=CLOCKS, help="what --time-limit measures (default cpu)")
+    p.add_argument("--stop-at-first", action="store_true", default=None,
+                   help="anytime planners stop at their first solution")
+    p.add_argument("--cost-target", type=float, metavar="M", help="anytime planners stop once the path is this short")
+    p.add_argument("--param", action="append", default=[], metavar="PLANNER.KEY=VALUE",
+                   help="any declared parameter, e.g. prm.neighbours=6 or rrt_star.rewire_factor=1.5 (repeatable)")
     p.add_argument("--region", nargs=4, type=float, metavar=("XMIN", "XMAX", "YMIN", "YMAX"),
                    help="sampling region (default: the obstacle set's region, else the bounds)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
@@ -102,12 +118,49 @@ def plot(path: str, res: PlanResult, world, checker, title: str = "") -> None:
     plt.close(fig)
 
 
+def list_planners() -> str:
+    """Every registered planner: name, capabilities, summary, declared parameters."""
+    lines = []
+    for m in registry.modules():
+        caps = ", ".join(sorted(m.CAPABILITIES))
+        lines.append(f"{m.NAME}{' (default)' if m.NAME == registry.DEFAULT else ''} [{caps}]: {m.SUMMARY}")
+        for d in m.Params.describe():
+            unit = f" {d['unit']}" if d["unit"] else ""
+            lines.append(f"    {m.NAME}.{d['name']} = {d['default']}{unit}  {d['range']}  {d['doc']}")
+    return "\n".join(lines)
+
+
+def _param_overrides(items: List[str]) -> dict:
+    """``--param a.b=v`` pairs as a nested mapping for PlannerParams.from_dict (values read as YAML)."""
+    out: dict = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key:
+            raise ParamError(f"--param {item!r} must be KEY=VALUE, e.g. prm.neighbours=6")
+        head, dot, tail = key.partition(".")
+        parsed = yaml.safe_load(value)
+        if dot:
+            out.setdefault(head, {})[tail] = parsed
+        else:
+            out[head] = parsed
+    return out
+
+
 def main(argv: Optional[List[str]] = None) -> int:
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.list_planners:
+        print(list_planners())
+        return EXIT_FOUND
+    if args.start is None or args.goal is None:
+        parser.error("--start X Y and --goal X Y are required")
     try:
         params = load_params(args.params) if args.params or _default_params_exists() else PlannerParams()
+        params = PlannerParams.from_dict(_param_overrides(args.param), base=params)
         overrides = dict(algorithm=args.algorithm, sigma=args.sigma, iterations=args.iterations,
-                         clearance=args.clearance, extraction=args.extraction, smooth=args.smooth)
+                         clearance=args.clearance, extraction=args.extraction, smooth=args.smooth,
+                         time_limit=args.time_limit, clock=args.clock, stop_at_first=args.stop_at_first,
+                         cost_target=args.cost_target)
         if args.seed is not None:
             overrides["seed"] = args.seed
         if args.region:

@@ -14,7 +14,7 @@ from typing import Dict, List, Optional, Sequence
 import numpy as np
 
 from path_planning.params import PlannerParams, load_params
-from path_planning.planners import make_checker, plan
+from path_planning.planners import make_checker, plan, registry
 from path_planning.world import build_world, package_root
 from path_planning.yamlfile import read_mapping
 
@@ -51,8 +51,8 @@ def prueba_queries(prueba: int, algorithm: str, draw: Sequence[int] = (4, 1, 7),
 
     ``draw``: Prueba 2's three menu digits; ``sigma``/``iterations``/``goals``: per-robot overrides
     (Prueba 3's menu asks them per robot; Prueba 1's asks the goals)."""
-    if algorithm not in ("rrt", "prm"):
-        raise ValueError(f"algorithm {algorithm!r} must be rrt or prm")
+    if algorithm not in registry.THESIS:
+        raise ValueError(f"algorithm {algorithm!r} must be {' or '.join(registry.THESIS)} (the thesis's planners)")
     pruebas = pruebas or load_pruebas()
     if prueba not in pruebas["pruebas"]:
         raise ValueError(f"prueba {prueba!r} must be 1, 2 or 3")

@@ -14,8 +14,8 @@ from path_planning.control import ControllerParams, PathFollower
 from path_planning.coordination import Coordinator, CoordinationParams, Peer, parked_obstacles, remaining_path
 from path_planning.metrics import RunRecord
 from path_planning.params import PlannerParams
-from path_planning.planners import make_checker, plan
-from path_planning.planners.result import PlanResult, Status
+from path_planning.planners import derive_seed, make_checker, plan
+from path_planning.planners.result import PlanResult
 from path_planning.world import World
 
 
@@ -59,21 +59,20 @@ class Mission:
         """Plan from ``pose`` to ``goal``; on success the robot starts driving, else it stays put."""
         world = self.world.with_boxes(extra_obstacles) if extra_obstacles else self.world
         checker = make_checker(world, self.params) if extra_obstacles else self.checker
-        params = self.params
-        if params.seed is not None and self._plans:
-            params = replace(params, seed=params.seed + self._plans)  # a replan draws new samples
+        base = self.params
+        trial = self._plans       # every plan_to (a new goal, a replan) is a trial of its own
         self._plans += 1
         start = (float(pose[0]), float(pose[1]))
-        result = plan(world, start, (float(goal[0]), float(goal[1])), params, checker=checker)
-        attempts = 1
-        while result.status == Status.NO_PATH and attempts <= self.retries and result.iterations > 0:
-            # A sampling planner that ran out of luck (not a query with no path): the next seed.
-            self.log(f"{self.robot} {params.algorithm}: {result.reason}; retrying with seed "
-                     f"{None if params.seed is None else params.seed + 1000 * attempts}")
-            if params.seed is not None:
-                params = replace(params, seed=self.params.seed + 1000 * attempts)
+        attempts = 0
+        while True:
+            params = base if base.seed is None else replace(base, seed=derive_seed(base.seed, self.robot, trial, attempts))
             result = plan(world, start, (float(goal[0]), float(goal[1])), params, checker=checker)
             attempts += 1
+            if not result.status.retryable or attempts > self.retries:
+                break
+            # the budget ran out (not a query with no path): another seed may succeed
+            self.log(f"{self.robot} {params.algorithm}: {result.status.name}: {result.reason}; retry {attempts} "
+                     f"of {self.retries} with a new seed")
         replanning = self.record is not None and self.state == State.DRIVING and extra_obstacles
         if not replanning:
             self.record = RunRecord(run_id=run_id, robot=self.robot, algorithm=params.algorithm,

@@ -17,7 +17,8 @@ from typing import List, Optional
 
 from path_planning.experiments import (ROBOTS, both_success_rate, load_pruebas, prueba_queries, run_trials,
                                        summarize)
-from path_planning.params import SIGMA_RANGE
+from path_planning.planners import registry
+from path_planning.planners.rrt import SIGMA_RANGE
 from path_planning.report import plot_summaries, run_table, summary_table
 
 COORD_RANGE = (-6.0, 6.0)
@@ -114,7 +115,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="cmd", required=True)
     la = sub.add_parser("launch-args", help="roslaunch args of one run")
     la.add_argument("--prueba", type=int, required=True)
-    la.add_argument("--algoritmo", choices=("rrt", "prm"), required=True)
+    la.add_argument("--algoritmo", choices=registry.THESIS, required=True)
     la.add_argument("--obstaculos", help="Prueba 2: three digits 1-7, e.g. 4,1,7")
     la.add_argument("--seed", type=int, default=1)
     la.add_argument("--iteraciones", type=int)

@@ -36,7 +36,7 @@ def test_found_prints_the_thesis_row_and_json(capsys, tmp_path):
 
 def test_no_path_exits_1_with_the_reason(capsys):
     code, out, err = main(capsys, "--obstacles", "prueba2_all", "--start", "0", "-1.5", "--goal", "5", "-4.5", "--json")
-    assert code == 1 and json.loads(out)["status"] == "NO_PATH" and "different free regions" in json.loads(out)["reason"]
+    assert code == 1 and json.loads(out)["status"] == "INFEASIBLE" and "different free regions" in json.loads(out)["reason"]
 
 
 @pytest.mark.parametrize("argv, words", [

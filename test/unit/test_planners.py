@@ -9,13 +9,18 @@ import pytest
 from path_planning.audit import audit_path, clearance_along
 from path_planning.collision import BoxChecker
 from path_planning.params import PlannerParams
-from path_planning.planners import Status, plan
+from path_planning.planners import Status, plan, registry
 from path_planning.world import Box, World
 
 from planning_cases import MAZE, QUERIES, env
 
 SEEDS = range(20)
-RRT = PlannerParams().with_overrides(sigma=0.7, iterations=1000)
+RRT = PlannerParams(algorithm="rrt").with_overrides(sigma=0.7, iterations=1000)
+
+
+def extended(algorithm, **shared):
+    """The thesis's planners with RRT's sigma 0.7 and PRM's expand extension (each in its own set)."""
+    return PlannerParams.from_dict(dict(algorithm=algorithm, rrt={"sigma": 0.7}, prm={"expand": True}, **shared))
 
 
 def audited(res, world, clearance=0.3):
@@ -62,7 +67,7 @@ def test_rrt_succeeds_on_every_thesis_query(name):
         if r:
             assert len(r.tree_nodes) == r.nodes + 2 and len(r.tree_edges) == r.nodes + 1  # a tree
         else:
-            assert r.status is Status.NO_PATH and "1000 iterations" in r.reason
+            assert r.status is Status.BUDGET_EXHAUSTED and "1000 iterations" in r.reason
 
 
 @pytest.mark.parametrize("name", MAZE)
@@ -130,7 +135,7 @@ def test_start_inside_the_margin_plans_a_way_out(algorithm):
     world, _, checker = env("prueba3")
     start, goal = QUERIES["prueba3/r2"][2:]
     for s in range(3):
-        res = plan(world, start, goal, PlannerParams(algorithm=algorithm, seed=s, smooth=True).with_overrides(expand=True),
+        res = plan(world, start, goal, extended(algorithm, seed=s, smooth=True),
                    checker=checker)
         assert res, res.reason
         assert any("inside the 0.30 m clearance of obst8" in w for w in res.warnings)
@@ -170,14 +175,14 @@ def test_never_valid_world_fails_fast():
     """A world that is all obstacle, and one whose start is walled in: failure statuses in < 0.2 s."""
     solid = World(boxes=(Box("block", 0.0, 0.0, 12.0, 12.0),))
     t = time.perf_counter()
-    res = plan(solid, (1.0, 1.0), (-1.0, -1.0), PlannerParams(seed=0))
+    res = plan(solid, (1.0, 1.0), (-1.0, -1.0), PlannerParams(algorithm="rrt", seed=0))
     assert res.status is Status.START_IN_COLLISION and time.perf_counter() - t < 0.2
     cage = World(boxes=(Box("n", 0, 1, 2.2, 0.2), Box("s", 0, -1, 2.2, 0.2), Box("e", 1, 0, 0.2, 2.2), Box("w", -1, 0, 0.2, 2.2)))
     checker = BoxChecker(cage, 0.3)
-    for alg in ("rrt", "prm", "visibility"):
+    for alg in registry.names():
         t = time.perf_counter()
         res = plan(cage, (0.0, 0.0), (4.0, 4.0), PlannerParams(algorithm=alg, seed=0, iterations=100000), checker=checker)
-        assert res.status is Status.NO_PATH and time.perf_counter() - t < 0.2
+        assert res.status is Status.INFEASIBLE and time.perf_counter() - t < 0.2
         assert "different free regions" in res.reason and res.iterations == 0
 
 
@@ -185,7 +190,7 @@ def test_all_seven_prueba2_obstacles_close_r1_in_and_every_draw_is_feasible():
     world, _, checker = env("prueba2_all")
     t = time.perf_counter()
     res = plan(world, (0.0, -1.5), (5.0, -4.5), RRT.with_overrides(seed=0), checker=checker)
-    assert res.status is Status.NO_PATH and "different free regions" in res.reason
+    assert res.status is Status.INFEASIBLE and "different free regions" in res.reason
     assert time.perf_counter() - t < 0.2
     # the precheck is an over-approximation: it never rejects a query that has a path
     for digits in ("1,2,3", "4,1,7", "5,6,7", "2,2,2", "5,5,5"):
@@ -200,7 +205,7 @@ def test_all_seven_prueba2_obstacles_close_r1_in_and_every_draw_is_feasible():
 def test_same_seed_same_result(algorithm):
     world, _, checker = env("prueba3")
     start, goal = QUERIES["prueba3/r1"][2:]
-    p = PlannerParams(algorithm=algorithm, seed=11, smooth=True).with_overrides(sigma=0.7, expand=True)
+    p = extended(algorithm, seed=11, smooth=True)
     a = plan(world, start, goal, p, checker=checker)
     b = plan(world, start, goal, p, checker=checker)
     c = plan(world, start, goal, p.with_overrides(seed=12), checker=checker)
@@ -208,14 +213,14 @@ def test_same_seed_same_result(algorithm):
     assert (a.iterations, a.nodes, a.length) == (b.iterations, b.nodes, b.length)
     assert not np.array_equal(a.tree_nodes, c.tree_nodes)
     assert a.seed == 11
-    drawn = plan(world, start, goal, PlannerParams(algorithm=algorithm, seed=None).with_overrides(expand=True), checker=checker)
-    again = plan(world, start, goal, PlannerParams(algorithm=algorithm, seed=drawn.seed).with_overrides(expand=True),
+    drawn = plan(world, start, goal, extended(algorithm, seed=None), checker=checker)
+    again = plan(world, start, goal, extended(algorithm, seed=drawn.seed),
                  checker=checker)
     assert drawn.seed is not None and np.array_equal(drawn.path, again.path)
 
 
 def test_thesis_extraction_paths_are_valid_and_failures_say_why():
-    world, results = run("prueba3/r2", PlannerParams(extraction="thesis").with_overrides(sigma=0.7))
+    world, results = run("prueba3/r2", PlannerParams(algorithm="rrt", extraction="thesis").with_overrides(sigma=0.7))
     for r in results:
         if r:
             audited(r, world)
@@ -228,7 +233,7 @@ def test_tree_edges_are_collision_free():
     world, _, checker = env("prueba3")
     start, goal = QUERIES["prueba3/r1"][2:]
     for alg in ("rrt", "prm"):
-        res = plan(world, start, goal, PlannerParams(algorithm=alg, seed=5).with_overrides(expand=True, sigma=0.7),
+        res = plan(world, start, goal, extended(alg, seed=5),
                    checker=checker)
         e = res.tree_edges
         a, b = res.tree_nodes[e[:, 0]], res.tree_nodes[e[:, 1]]
@@ -245,7 +250,7 @@ def test_grid_world_paths_stay_out_of_inflated_cells():
     start, goal = QUERIES["prueba1/r2"][2:]
     for alg in ("rrt", "prm"):
         for s in range(3):
-            res = plan(None, start, goal, PlannerParams(algorithm=alg, seed=s, smooth=True).with_overrides(expand=True),
+            res = plan(None, start, goal, extended(alg, seed=s, smooth=True),
                        checker=checker)
             assert res, res.reason
             for a, b in zip(res.path[:-1], res.path[1:]):

@@ -1,47 +1,37 @@
-"""Planners: RRT and PRM as the thesis describes them, and the visibility-graph optimal reference.
+"""Planners: the thesis's RRT and PRM, the registry's other planners, and the visibility-graph
+optimal reference (:mod:`.registry` lists them).
 
 ``plan(world, start, goal, params, checker=None) -> PlanResult`` is the one entry point: it validates
-the query (statuses, not exceptions, for planning outcomes), runs the coarse feasibility test, seeds a
-numpy Generator, runs the planner, extracts (A* or the thesis's greedy walk), optionally smooths, and
+the query (statuses, not exceptions, for planning outcomes), runs the coarse feasibility test (a
+disconnected query is INFEASIBLE), seeds a numpy Generator, runs the chosen planner under the
+parameters' termination condition, extracts (A* or the thesis's greedy walk), optionally smooths, and
 times the whole call. ROS-free.
 """
 from __future__ import annotations
 
 import time
-from collections import OrderedDict
 from typing import Optional, Sequence
 
 import numpy as np
 
 from ..collision import BoxChecker, CollisionChecker
 from ..params import PlannerParams
-from . import prm, rrt, visibility
+from . import registry
 from .problem import Problem
 from .result import PlanResult, Status, path_length
 from .search import SearchGraph, extract_astar, extract_thesis
+from .seeds import derive_seed
 from .smoothing import shortcut
 
-__all__ = ["plan", "make_checker", "PlanResult", "Status", "Problem", "PlannerParams", "path_length"]
-
-SOLVERS = {"rrt": rrt.solve, "prm": prm.solve, "visibility": visibility.solve}
-
-
-_CHECKERS: "OrderedDict[tuple, tuple]" = OrderedDict()   # (id(world), clearance) -> (world, checker)
+__all__ = ["plan", "make_checker", "PlanResult", "Status", "Problem", "PlannerParams", "path_length",
+           "derive_seed", "registry"]
 
 
 def make_checker(world, params: Optional[PlannerParams] = None, clearance: Optional[float] = None) -> CollisionChecker:
-    """The exact checker of a box world at the parameters' clearance (the last few are cached)."""
+    """The exact checker of a box world at the parameters' clearance. Its owner holds it and passes it
+    to every :func:`plan` call (building it is the expensive part)."""
     c = float(clearance if clearance is not None else (params or PlannerParams()).clearance)
-    key = (id(world), c)
-    hit = _CHECKERS.get(key)
-    if hit is not None and hit[0] is world:
-        _CHECKERS.move_to_end(key)
-        return hit[1]
-    checker = BoxChecker(world, c)
-    _CHECKERS[key] = (world, checker)   # holding the world keeps its id unique while cached
-    while len(_CHECKERS) > 4:
-        _CHECKERS.popitem(last=False)
-    return checker
+    return BoxChecker(world, c)
 
 
 def plan(world, start: Sequence[float], goal: Sequence[float], params: Optional[PlannerParams] = None,
@@ -56,6 +46,7 @@ def plan(world, start: Sequence[float], goal: Sequence[float], params: Optional[
     params = params or PlannerParams()
     if not isinstance(params, PlannerParams):
         raise TypeError(f"params must be a PlannerParams, not {type(params).__name__}")
+    spec = registry.module(params.algorithm)
     t0, c0 = time.perf_counter(), time.process_time()
     if checker is None:
         if world is None:
@@ -66,7 +57,7 @@ def plan(world, start: Sequence[float], goal: Sequence[float], params: Optional[
     seed = params.seed if params.seed is not None else int(np.random.SeedSequence().entropy % (2 ** 63))
     rng = np.random.default_rng(seed)
     calls0 = checker.calls
-    res = PlanResult(status=Status.NO_PATH, algorithm=params.algorithm, seed=seed)
+    res = PlanResult(status=Status.BUDGET_EXHAUSTED, algorithm=params.algorithm, seed=seed)
 
     def done(status: Status, reason: str = "") -> PlanResult:
         res.status, res.reason = status, reason
@@ -83,29 +74,34 @@ def plan(world, start: Sequence[float], goal: Sequence[float], params: Optional[
     res.warnings = list(problem.warnings)
     if not status:
         return done(status, reason)
-    if params.algorithm == "visibility" and not isinstance(checker, BoxChecker):
-        return done(Status.INVALID_PARAMS, "the visibility planner needs a box world, not an occupancy grid")
+    if "box_only" in spec.CAPABILITIES and not isinstance(checker, BoxChecker):
+        return done(Status.INVALID_PARAMS, f"the {spec.NAME} planner needs a box world, not an occupancy grid")
     if params.precheck:
         why = problem.disconnected()
         if why:
-            return done(Status.NO_PATH, why)
+            return done(Status.INFEASIBLE, why)
 
-    graph: SearchGraph = SOLVERS[params.algorithm](problem, params, rng)
+    stop = params.termination()
+    graph: SearchGraph = spec.solve(problem, params.planner, rng, stop)
     res.iterations, res.nodes = graph.iterations, graph.kept
     res.tree_nodes, res.tree_edges = graph.nodes, graph.edges.reshape(-1, 2).astype(int)
     res.stats.update(graph.stats)
-    if params.extraction == "thesis" and params.algorithm != "visibility":
-        radius = params.rrt.goal_radius if params.algorithm == "rrt" else max(params.prm.goal_radius, 1.5)
-        path, why = extract_thesis(graph, problem, radius)
+    res.stats["stopped_by"] = stop.why
+    if stop.history:
+        res.stats["cost_history"] = [(round(t, 6), round(c, 6)) for t, c in stop.history]
+    if params.extraction == "thesis":
+        path, why = extract_thesis(graph, problem, params.planner.walk_radius)
+        failed = Status.EXTRACTION_FAILED if graph.goal is not None else Status.BUDGET_EXHAUSTED
     else:
         path, why = extract_astar(graph)
+        failed = Status.INFEASIBLE if "complete" in spec.CAPABILITIES else Status.BUDGET_EXHAUSTED
     if path is None:
-        return done(Status.NO_PATH, why)
+        return done(failed, why)
     res.raw_path = path
     res.raw_length = path_length(path)
-    res.stats["solve_s"] = time.perf_counter() - t0          # time to the first (raw) path
+    res.stats["solve_s"] = time.perf_counter() - t0          # time to the (raw) path
     res.stats["solve_cpu_s"] = time.process_time() - c0
-    if params.smooth and params.algorithm != "visibility":
+    if params.smooth and "optimal" not in spec.CAPABILITIES:
         path = shortcut(path, problem, rng, params.smooth_iterations)
     res.path = path
     res.length = path_length(path)

@@ -12,14 +12,40 @@ allows, sample as many nodes again and relink (OMPL-style growth until a first s
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components
 from sklearn.neighbors import KDTree
 
-from ..params import PlannerParams
+from ..paramspec import ParamSet, param
 from .problem import Problem
 from .search import SearchGraph
+from .termination import Termination
+
+NAME = "prm"
+SUMMARY = "the thesis's PRM (Kavraki et al. 1996): cleared samples, k nearest free neighbours"
+CAPABILITIES = frozenset({"thesis", "thesis_walk", "roadmap"})
+
+
+@dataclass(frozen=True)
+class Params(ParamSet):
+    """PRM (thesis §2.3.2)."""
+
+    PREFIX = NAME
+    sample_clearance: float = param(0.4, "a sample must clear every obstacle by this much", "m", 0.0, 5.0,
+                                    fix=" (metres)")
+    neighbours: int = param(4, "each sample is linked to its k nearest collision-free neighbours", "", 1, 64,
+                            integer=True)
+    goal_radius: float = param(1.0, "sampling stops when a sample lands this close to the goal...", "m",
+                               0.0, 12.0, lo_open=True, fix=" (metres, > 0)")
+    min_samples: int = param(40, "...with a free segment, after more than this many samples", "", 0, 10 ** 7,
+                             integer=True)
+    early_stop: bool = param(True, "the thesis's stop near the goal (false: always draw the whole budget)")
+    expand: bool = param(False, "extension: keep sampling until start and goal connect (not the thesis)")
+    walk_radius: float = param(1.5, "search radius of the thesis's greedy walk (extraction: thesis)", "m",
+                               0.0, 12.0, lo_open=True, fix=" (metres, > 0)")
 
 _BATCH = 256
 _ROUNDS = 4  # candidate ranks searched per node: neighbours × _ROUNDS
@@ -108,21 +134,22 @@ def _connected(n: int, edges: np.ndarray, a: int, b: int) -> bool:
     return bool(lab[a] == lab[b])
 
 
-def solve(problem: Problem, params: PlannerParams, rng: np.random.Generator) -> SearchGraph:
+def solve(problem: Problem, p: Params, rng: np.random.Generator, stop: Termination) -> SearchGraph:
     """Sample, then link. Node 0 is the start, the last node the goal."""
-    p = params.prm
-    n_max = params.iterations
+    n_max = stop.iterations
     stats = {}
     goal = problem.goal
     kept = np.zeros((0, 2))
     stop_at = None
-    while len(kept) < n_max and stop_at is None:
+    while len(kept) < n_max and stop_at is None and not stop.exhausted(len(kept)):
         batch = _draw_kept(problem, rng, min(_BATCH, n_max - len(kept)), p.sample_clearance, stats)
         if len(batch) == 0:
             break
         base = len(kept)
         kept = np.concatenate([kept, batch])
         near = np.hypot(batch[:, 0] - goal[0], batch[:, 1] - goal[1]) < p.goal_radius
+        if not p.early_stop:
+            continue
         idx = np.flatnonzero(near & (base + np.arange(len(batch)) + 1 > p.min_samples))
         for i in idx.tolist():
             if problem.edge_free(batch[i], goal):
@@ -142,7 +169,7 @@ def solve(problem: Problem, params: PlannerParams, rng: np.random.Generator) -> 
 
     nodes, edges = build(kept)
     if p.expand:
-        while not _connected(len(nodes), edges, 0, len(nodes) - 1) and len(kept) < n_max:
+        while not _connected(len(nodes), edges, 0, len(nodes) - 1) and not stop.exhausted(len(kept)):
             more = _draw_kept(problem, rng, min(len(kept), n_max - len(kept)) or 1, p.sample_clearance, stats)
             if len(more) == 0:
                 break
@@ -151,8 +178,14 @@ def solve(problem: Problem, params: PlannerParams, rng: np.random.Generator) -> 
         iterations = len(kept)
     reason = ""
     if not _connected(len(nodes), edges, 0, len(nodes) - 1):
-        why = (f"sampling stopped near the goal after {iterations} samples" if stop_at is not None
-               else f"no sample landed within {p.goal_radius} m of the goal in {iterations} samples")
+        if stop_at is not None:
+            why = f"the thesis's rule stopped the sampling near the goal after {iterations} samples"
+        elif p.early_stop:
+            why = f"no sample landed within {p.goal_radius} m of the goal in {iterations} samples"
+        else:
+            why = f"{iterations} samples"
+        if stop.why:
+            why += f"; budget: {stop.why}"
         reason = (f"the roadmap does not connect start and goal ({why}; {len(nodes)} nodes, "
                   f"{len(edges)} edges, {p.neighbours} neighbours each)")
     g = SearchGraph(nodes, edges, iterations, len(kept), 0, len(nodes) - 1, reason=reason)

@@ -13,7 +13,9 @@ class Status(enum.Enum):
     """Planning outcome (cf. OMPL's PlannerStatus). ``bool(status)`` is True only for SUCCESS."""
 
     SUCCESS = "success"
-    NO_PATH = "no path"
+    INFEASIBLE = "infeasible"                # proven: no path exists (precheck, or a complete planner)
+    BUDGET_EXHAUSTED = "budget exhausted"    # the budget (iterations, time, the thesis's stop) ran out first
+    EXTRACTION_FAILED = "extraction failed"  # the thesis's greedy walk did not reach the start
     START_IN_COLLISION = "start in collision"
     GOAL_IN_COLLISION = "goal in collision"
     START_OUT_OF_BOUNDS = "start out of bounds"
@@ -26,7 +28,15 @@ class Status(enum.Enum):
     @property
     def is_input_error(self) -> bool:
         """Bad query or parameters (the CLI's exit 2), as opposed to a search that found nothing."""
-        return self not in (Status.SUCCESS, Status.NO_PATH)
+        return self not in SEARCH_OUTCOMES
+
+    @property
+    def retryable(self) -> bool:
+        """Only a run that ran out of budget may succeed with another seed."""
+        return self is Status.BUDGET_EXHAUSTED
+
+
+SEARCH_OUTCOMES = (Status.SUCCESS, Status.INFEASIBLE, Status.BUDGET_EXHAUSTED, Status.EXTRACTION_FAILED)
 
 
 def path_length(path) -> float:

@@ -9,18 +9,39 @@ Iterations are samples drawn; nodes are the nodes kept (Tables 3.1-3.3).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
-from ..params import PlannerParams
+from ..paramspec import ParamSet, param
 from .problem import NearestIndex, Problem
 from .search import SearchGraph
+from .termination import Termination
+
+NAME = "rrt"
+SUMMARY = "the thesis's RRT (LaValle 1998): one tree, fixed step, goal bias"
+CAPABILITIES = frozenset({"thesis", "thesis_walk"})
+SIGMA_RANGE = (0.1, 0.9)
 
 
-def solve(problem: Problem, params: PlannerParams, rng: np.random.Generator) -> SearchGraph:
+@dataclass(frozen=True)
+class Params(ParamSet):
+    """RRT (thesis §2.3.1)."""
+
+    PREFIX = NAME
+    sigma: float = param(0.8, "step length from x_near toward the sample", "m", *SIGMA_RANGE,
+                         fix=" (the thesis's range; pass e.g. --sigma 0.7)")
+    goal_bias: float = param(0.1, "probability of steering toward the goal", "", 0.0, 1.0, fix=" (a probability)")
+    goal_radius: float = param(1.5, "a new node this close to the goal with a free segment links it", "m",
+                               0.0, 12.0, lo_open=True, fix=" (metres, > 0)")
+    walk_radius: float = param(1.5, "search radius of the thesis's greedy walk (extraction: thesis)", "m",
+                               0.0, 12.0, lo_open=True, fix=" (metres, > 0)")
+
+
+def solve(problem: Problem, p: Params, rng: np.random.Generator, stop: Termination) -> SearchGraph:
     """Grow the tree; node 0 is the start, the goal (when linked) is the last node."""
-    p = params.rrt
-    n_iter = params.iterations
+    n_iter = stop.iterations
+    timed = stop.time_limit is not None
     start, goal = problem.start, problem.goal
     gx, gy = float(goal[0]), float(goal[1])
     sigma, radius = p.sigma, p.goal_radius
@@ -40,6 +61,9 @@ def solve(problem: Problem, params: PlannerParams, rng: np.random.Generator) -> 
 
     xs, ys = [float(start[0])], [float(start[1])]   # node coordinates as Python floats (fast access)
     for it in range(1, n_iter + 1):
+        if timed and stop.exhausted(it - 1):
+            n_iter = it - 1
+            break
         tx, ty = sx[it - 1], sy[it - 1]
         near = index.nearest_target(it - 1)
         nx, ny = xs[near], ys[near]
@@ -58,6 +82,8 @@ def solve(problem: Problem, params: PlannerParams, rng: np.random.Generator) -> 
             g = index.add(goal)
             edges.append((k, g))
             return SearchGraph(index.points, np.array(edges), it, index.n - 2, 0, g)
+    if not stop.why:
+        stop.exhausted(n_iter)
     return SearchGraph(index.points, np.array(edges, dtype=int).reshape(-1, 2), n_iter, index.n - 1, 0, None,
-                       reason=f"the tree did not reach the goal within {n_iter} iterations "
+                       reason=f"the tree did not reach the goal within {stop.why} "
                               f"({index.n - 1} nodes, sigma {sigma} m)")

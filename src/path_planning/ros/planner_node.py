@@ -34,12 +34,13 @@ from path_planning.coordination import CoordinationParams, Peer
 from path_planning.metrics import append_csv
 from path_planning.mission import Mission, State
 from path_planning.params import ParamError, PlannerParams, load_params
+from path_planning.planners import registry
 from path_planning.planners.result import PlanResult
 from path_planning.ros import markers as mk
 from path_planning.world import WorldError, build_world, package_root
 
-PLANNER_KEYS = ("algorithm", "iterations", "sigma", "seed", "clearance", "extraction", "smooth",
-                "neighbours", "region", "goal_bias", "goal_radius", "sample_clearance")
+# flat private params the node reads: the shared ones and every registered planner's (routed to the chosen one)
+PLANNER_KEYS = tuple(dict.fromkeys(PlannerParams.shared_names() + [n for m in registry.modules() for n in m.Params.names()]))
 
 
 class ConfigError(ValueError):
@@ -118,7 +119,11 @@ class PlannerNode:
             overrides = {k: rospy.get_param("~" + k) for k in PLANNER_KEYS if rospy.has_param("~" + k)}
             if overrides.get("seed") in ("", "none", "None"):
                 overrides["seed"] = None
-            return base.with_overrides(**overrides)
+            params, foreign = base.split_overrides(**overrides)
+            for key, owners in foreign.items():
+                rospy.logwarn("%s: ~%s=%r not used: %s has no parameter '%s' (it is one of %s)", self.robot, key,
+                              overrides[key], params.algorithm, key, ", ".join(owners))
+            return params
         except ParamError as exc:
             raise ConfigError(str(exc)) from None
 
