@@ -101,6 +101,11 @@ class Mission:
         rec.status, rec.success, rec.reason = r.status.name, bool(r), r.reason
         rec.iterations, rec.nodes, rec.path_length, rec.plan_time_s = r.iterations, r.nodes, r.length, r.time_s
 
+    def cancel(self) -> None:
+        """Drop the goal: the robot stops (``tick`` returns zero) until the next ``plan_to``."""
+        self.state = State.IDLE
+        self.follower = None
+
     # -- driving -------------------------------------------------------------------------------------
     def remaining(self, pose: Sequence[float]) -> np.ndarray:
         """What this robot announces to the others: its remaining path, or its position when parked."""

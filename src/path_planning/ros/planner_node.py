@@ -5,7 +5,8 @@ interfered. Everything it computes comes from :class:`path_planning.mission.Miss
 reads params, poses (tf ``map → rX/base_footprint``) and goals, and publishes markers, the path,
 ``cmd_vel`` and the results.
 
-Topics (relative to the robot namespace): sub ``move_base_simple/goal`` (rviz 2D Nav Goal),
+Topics (relative to the robot namespace): the ``move_base`` action and ``move_base/make_plan``
+service (:mod:`path_planning.ros.move_base_server`); sub ``move_base_simple/goal`` (rviz 2D Nav Goal),
 ``/rY/planner/reserved`` of every peer; pub ``planner/markers`` (MarkerArray), ``plan``
 (nav_msgs/Path, latched), ``planner/reserved`` (nav_msgs/Path: the remaining path, or the parked
 position), ``planner/result`` (std_msgs/String holding JSON, latched), ``cmd_vel``.
@@ -36,6 +37,7 @@ from path_planning.mission import Mission, State
 from path_planning.params import ParamError, PlannerParams, load_params
 from path_planning.planners.result import PlanResult
 from path_planning.ros import markers as mk
+from path_planning.ros.move_base_server import MoveBaseServer
 from path_planning.world import WorldError, build_world, package_root
 
 PLANNER_KEYS = ("algorithm", "iterations", "sigma", "seed", "clearance", "extraction", "smooth",
@@ -106,6 +108,7 @@ class PlannerNode:
         rospy.Subscriber("move_base_simple/goal", PoseStamped, self._on_goal, queue_size=1)
         rospy.Subscriber(self.contacts_topic, DiagnosticArray, self._on_contacts, queue_size=10)
         self._publish_world()
+        self.move_base = MoveBaseServer(self)
         rospy.loginfo("%s %s: world %s + obstacles '%s' (%d boxes), priority %d of %s", self.robot,
                       self.params.algorithm, os.path.basename(world.source), self.obstacles, len(world.boxes),
                       self.robots.index(self.robot), self.robots)
@@ -238,7 +241,7 @@ class PlannerNode:
                 rospy.logwarn("%s: cannot append to %s: %s", self.robot, self.csv_path, exc)
 
     # -- main loop -----------------------------------------------------------------------------------------
-    def start_goal(self, goal, pose) -> None:
+    def start_goal(self, goal, pose) -> PlanResult:
         start = pose[:2]
         rospy.loginfo("%s %s: planning (%.2f, %.2f) -> (%.2f, %.2f)", self.robot, self.params.algorithm,
                       start[0], start[1], goal[0], goal[1])
@@ -252,6 +255,7 @@ class PlannerNode:
                          goal[0], goal[1], result.reason or result.status.value)
         self._publish_plan(start, goal, result)
         self._publish_result(final=not result)
+        return result
 
     def spin(self):
         pose = self.wait_for_pose()
@@ -270,7 +274,9 @@ class PlannerNode:
             with self._goal_lock:
                 goal, self._pending_goal = self._pending_goal, None
             if goal is not None:
+                self.move_base.replaced()
                 self.start_goal(goal, pose)
+            self.move_base.tick(pose)
             peers = {}
             for other in self.robots:
                 if other == self.robot:
@@ -292,6 +298,7 @@ class PlannerNode:
                               "%d contacts", self.robot, pose[0], pose[1], rec.goal_error, rec.driven_distance,
                               rec.drive_time_s, self.contacts)
                 self._publish_result(final=True)
+            if was_driving and not driving:
                 self._publish_reserved(pose)
             now = time.time()
             if driving and now - last_reserved > 0.2:
