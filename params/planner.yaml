@@ -2,8 +2,8 @@
 # Loaded by path_planning.params.load_params; an unknown key or out-of-range value is an error.
 # Every planner's own parameters (with units and ranges): `rosrun path_planning plan --list-planners`;
 # a section named after a planner (e.g. `rrt_connect: {sigma: 1.0}`) sets them here.
-algorithm: rrt          # a registered planner (plan --list-planners); the thesis's: rrt | prm
-iterations: 1000        # sample budget n
+algorithm: rrt_connect  # a registered planner (plan --list-planners); the thesis's: rrt | prm
+iterations: null        # sample budget n; null: the planner's own (the thesis's 1000 for rrt and prm)
 seed: null              # integer for a reproducible run; null draws one (reported in the result)
 clearance: 0.3          # m, "espacioRutaParedes": every obstacle grown by this on every side
 extraction: astar       # astar (the thesis's own recommendation, §3.3) | thesis (greedy KD-tree walk; rrt, prm)

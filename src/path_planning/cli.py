@@ -50,7 +50,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"default from the params file ({registry.DEFAULT}); the thesis's: {', '.join(registry.THESIS)}")
     p.add_argument("--params", help="planner parameter YAML (default: params/planner.yaml)")
     p.add_argument("--sigma", type=float, help="RRT step length [m], 0.1-0.9 (thesis default 0.8)")
-    p.add_argument("--iterations", type=int, help="sample budget (default 1000)")
+    p.add_argument("--iterations", type=int, help="sample budget (default: the planner's own, 1000 for rrt and prm)")
     p.add_argument("--seed", type=int, help="random seed (default: drawn, and reported)")
     p.add_argument("--clearance", type=float, help="clearance from obstacles [m] (default 0.3)")
     p.add_argument("--extraction", choices=EXTRACTIONS, help="path extraction: astar (default) or thesis")

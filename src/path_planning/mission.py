@@ -65,7 +65,10 @@ class Mission:
         start = (float(pose[0]), float(pose[1]))
         attempts = 0
         while True:
-            params = base if base.seed is None else replace(base, seed=derive_seed(base.seed, self.robot, trial, attempts))
+            # the first plan keeps the configured seed (the thesis's runs repeat exactly); replans and
+            # retries draw streams of their own
+            params = base if base.seed is None or trial == attempts == 0 else \
+                replace(base, seed=derive_seed(base.seed, self.robot, trial, attempts))
             result = plan(world, start, (float(goal[0]), float(goal[1])), params, checker=checker)
             attempts += 1
             if not result.status.retryable or attempts > self.retries:
@@ -77,7 +80,7 @@ class Mission:
         if not replanning:
             self.record = RunRecord(run_id=run_id, robot=self.robot, algorithm=params.algorithm,
                                     seed=result.seed, sigma=params.rrt.sigma if params.algorithm == "rrt" else None,
-                                    iterations_budget=params.iterations, start_x=start[0], start_y=start[1],
+                                    iterations_budget=params.budget(), start_x=start[0], start_y=start[1],
                                     goal_x=float(goal[0]), goal_y=float(goal[1]))
             self._fill_plan_columns(result)
             self.record.attempts = attempts

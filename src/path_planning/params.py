@@ -41,8 +41,8 @@ class PlannerParams(ParamSet):
     """Everything a planning call needs besides the world and the query."""
 
     algorithm: str = field(default_factory=lambda: _registry().DEFAULT)   # a registered planner
-    iterations: int = param(1000, "sample budget n (iterations of every planner)", "", 1, 10 ** 7, integer=True,
-                            fix=" (a positive sample budget)")
+    iterations: Optional[int] = param(None, "sample budget n; null: the planner's own (the thesis's 1000 for rrt, prm)",
+                                      "", 1, 10 ** 7, integer=True, optional=True, fix=" (a positive sample budget)")
     seed: Optional[int] = param(None, "numpy Generator seed; null: drawn from entropy and reported", "", 0,
                                 2 ** 63 - 1, integer=True, optional=True, fix=" (a non-negative integer or null)")
     clearance: float = param(0.3, "obstacles grown by this (the thesis's espacioRutaParedes)", "m", 0.0, 3.0,
@@ -150,11 +150,15 @@ class PlannerParams(ParamSet):
                              f"set it as {who[0]}.{k} in the params file, or choose that algorithm")
         return params
 
+    def budget(self) -> int:
+        """The iteration budget: ``iterations``, or the chosen planner's own ``ITERATIONS``."""
+        return self.iterations if self.iterations is not None else _registry().module(self.algorithm).ITERATIONS
+
     def termination(self):
         """The :class:`~path_planning.planners.termination.Termination` of one call with these parameters."""
         from .planners.termination import Termination
         anytime = "anytime" in _registry().module(self.algorithm).CAPABILITIES
-        return Termination(self.iterations, self.time_limit, self.clock,
+        return Termination(self.budget(), self.time_limit, self.clock,
                            first_solution=self.stop_at_first or not anytime, cost=self.cost_target)
 
     def to_dict(self) -> dict:

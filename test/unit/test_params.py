@@ -11,7 +11,9 @@ from path_planning.planners import prm, registry, rrt
 def test_defaults_are_the_thesis_values(reference):
     t = reference["planner_parameters"]
     p = PlannerParams()
-    assert p.clearance == t["clearance"] and p.iterations == t["rrt"]["iterations"] == t["prm"]["iterations"]
+    assert p.clearance == t["clearance"]
+    assert PlannerParams(algorithm="rrt").budget() == t["rrt"]["iterations"] == PlannerParams(algorithm="prm").budget() \
+        == t["prm"]["iterations"]
     assert (p.rrt.sigma, p.rrt.goal_bias, p.rrt.goal_radius) == (t["rrt"]["sigma"], t["rrt"]["goal_bias"],
                                                                  t["rrt"]["goal_connect_radius"])
     assert (p.prm.sample_clearance, p.prm.neighbours, p.prm.goal_radius, p.prm.min_samples) == (
@@ -70,7 +72,7 @@ def test_an_override_goes_to_the_chosen_algorithm_only():
         PlannerParams(algorithm="prm").with_overrides(sigma=0.7)
     assert "'sigma' is not a parameter of prm" in str(e.value) and "rrt" in str(e.value)
     q, foreign = PlannerParams(algorithm="prm").split_overrides(sigma=0.7, neighbours=5)
-    assert foreign == {"sigma": ["rrt"]} and q.prm.neighbours == 5 and q.rrt.sigma == rrt.Params().sigma
+    assert "rrt" in foreign["sigma"] and q.prm.neighbours == 5 and q.rrt.sigma == rrt.Params().sigma
     with pytest.raises(ParamError, match="did you mean 'neighbours'"):
         PlannerParams().with_overrides(neighbors=5)
 

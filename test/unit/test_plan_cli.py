@@ -21,7 +21,7 @@ def main(capsys, *argv):
 
 def test_found_prints_the_thesis_row_and_json(capsys, tmp_path):
     code, out, _ = main(capsys, "--obstacles", "prueba3", "--start", "1", "-2", "--goal", "-1", "4.5",
-                        "--sigma", "0.7", "--seed", "2", "--iterations", "4000")
+                        "--algorithm", "rrt", "--sigma", "0.7", "--seed", "2", "--iterations", "4000")
     assert code == 0
     head, row = out.strip().splitlines()
     assert head.split()[:4] == ["Algoritmo", "#", "Iteraciones", "#"] and "Distancia [m]" in head
@@ -42,7 +42,10 @@ def test_no_path_exits_1_with_the_reason(capsys):
 @pytest.mark.parametrize("argv, words", [
     (["--start", "1.8", "0.5", "--goal", "-2.5", "-0.5"], ["START_IN_COLLISION", "(1.80, 0.50)", "Wall_50"]),
     (["--start", "3", "-2", "--goal", "0.05", "3.1"], ["GOAL_IN_COLLISION", "(0.05, 3.10)", "Wall_47"]),
-    (["--start", "3", "-2", "--goal", "-2.5", "-0.5", "--sigma", "1.2"], ["rrt.sigma=1.2", "[0.1, 0.9]"]),
+    (["--start", "3", "-2", "--goal", "-2.5", "-0.5", "--algorithm", "rrt", "--sigma", "1.2"], ["rrt.sigma=1.2", "[0.1, 0.9]"]),
+    (["--start", "3", "-2", "--goal", "-2.5", "-0.5", "--algorithm", "prm", "--sigma", "0.7"],
+     ["'sigma' is not a parameter of prm"]),
+    (["--start", "3", "-2", "--goal", "-2.5", "-0.5", "--param", "prm.neighbors=6"], ["did you mean 'prm.neighbours'"]),
     (["--start", "3", "-2", "--goal", "-2.5", "-0.5", "--obstacles", "prueba9"], ["prueba9"]),
     (["--start", "3", "-2", "--goal", "-2.5", "-0.5", "--map", "/nowhere/mapa.yaml"], ["/nowhere/mapa.yaml"]),
 ])
@@ -116,3 +119,13 @@ def test_core_modules_do_not_import_rospy(root):
     p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                        env=dict(os.environ, PYTHONPATH=os.path.join(root, "src")))
     assert p.returncode == 0, p.stdout + p.stderr
+
+
+def test_default_planner_and_list(capsys):
+    """Without --algorithm: the registry's default (it answers); --list-planners shows every planner's parameters."""
+    from path_planning.planners import registry
+    code, out, _ = main(capsys, "--obstacles", "prueba3", "--start", "1", "-2", "--goal", "-1", "4.5", "--seed", "1",
+                        "--json")
+    assert code == 0 and json.loads(out)["algorithm"] == registry.DEFAULT
+    code, out, _ = main(capsys, "--list-planners")
+    assert code == 0 and all(f"{n}" in out for n in registry.names()) and "prm.neighbours = 4" in out

@@ -22,7 +22,7 @@ def test_mission_retries_only_on_budget_exhausted():
     m = Mission("r1", world, PlannerParams(algorithm="rrt", iterations=5, seed=4), retries=2, log=logs.append)
     r = m.plan_to((-1.0, 4.5), (1.0, -2.0))
     assert r.status is Status.BUDGET_EXHAUSTED and m.record.attempts == 3 and len(logs) == 2
-    assert r.seed == derive_seed(4, "r1", 0, 2)
+    assert r.seed == derive_seed(4, "r1", 0, 2)   # the first attempt used 4 itself, as the thesis
     world, _ = build_world(obstacles="prueba2_all")
     logs.clear()
     m = Mission("r1", world, PlannerParams(algorithm="rrt", seed=4), retries=2, log=logs.append)

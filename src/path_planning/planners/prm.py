@@ -27,6 +27,7 @@ from .termination import Termination
 NAME = "prm"
 SUMMARY = "the thesis's PRM (Kavraki et al. 1996): cleared samples, k nearest free neighbours"
 CAPABILITIES = frozenset({"thesis", "thesis_walk", "roadmap"})
+ITERATIONS = 1000  # the thesis's n
 
 
 @dataclass(frozen=True)

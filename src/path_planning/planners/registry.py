@@ -13,10 +13,10 @@ from __future__ import annotations
 from types import ModuleType
 from typing import List, Tuple
 
-from . import prm, rrt, visibility_planner
+from . import prm, rrt, rrt_connect, visibility_planner
 
-_MODULES: Tuple[ModuleType, ...] = (rrt, prm, visibility_planner)
-DEFAULT = "rrt"   # what `plan` and the node use when no algorithm is named (params/planner.yaml says it too)
+_MODULES: Tuple[ModuleType, ...] = (rrt, prm, rrt_connect, visibility_planner)
+DEFAULT = "rrt_connect"   # what `plan` and the node use when no algorithm is named (params/planner.yaml says it too)
 THESIS = tuple(m.NAME for m in _MODULES if "thesis" in m.CAPABILITIES)
 
 

@@ -21,6 +21,7 @@ from .termination import Termination
 NAME = "rrt"
 SUMMARY = "the thesis's RRT (LaValle 1998): one tree, fixed step, goal bias"
 CAPABILITIES = frozenset({"thesis", "thesis_walk"})
+ITERATIONS = 1000  # the thesis's n
 SIGMA_RANGE = (0.1, 0.9)
 
 

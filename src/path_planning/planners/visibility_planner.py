@@ -15,6 +15,7 @@ from .termination import Termination
 NAME = "visibility"
 SUMMARY = "optimal reference: reduced visibility graph of the inflated boxes + A* (box worlds only)"
 CAPABILITIES = frozenset({"box_only", "complete", "optimal"})
+ITERATIONS = 1  # no sampling
 
 
 @dataclass(frozen=True)
