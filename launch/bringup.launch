@@ -24,6 +24,10 @@
   <arg name="smooth" default="false" doc="shortcut-smooth both paths"/>
   <arg name="retries" default="2" doc="replanning attempts with the next seed after 'no path' (0: the thesis's single attempt)"/>
   <arg name="visualize_growth" default="$(arg rviz)" doc="replay the trees growing (on when Rviz is open)"/>
+  <arg name="map_source" default="world" doc="both planners plan on: world (the SDF world) | map (/map, the served map) | both (the map plus the virtual obstacles)"/>
+  <arg name="map_source_r1" default="$(arg map_source)" doc="r1's map source"/>
+  <arg name="map_source_r2" default="$(arg map_source)" doc="r2's map source"/>
+  <arg name="allow_unknown" default="false" doc="plans may cross unknown map cells"/>
   <arg name="run_id" default="" doc="label of the run in results/runs.csv"/>
   <arg name="results_dir" default="" doc="where runs.csv goes; empty: the package's results/"/>
   <arg name="r1_x" default="3.0" doc="r1 start x (Prueba 1: 3.0)"/>
@@ -51,6 +55,8 @@
   <include file="$(find path_planning)/launch/includes/planner.launch.xml">
     <arg name="robot" value="r1"/>
     <arg name="algorithm" value="$(arg algorithm_r1)"/>
+    <arg name="map_source" value="$(arg map_source_r1)"/>
+    <arg name="allow_unknown" value="$(arg allow_unknown)"/>
     <arg name="goal" value="$(arg goal_r1)"/>
     <arg name="obstacles" value="$(arg obstacles_r1)"/>
     <arg name="seed" value="$(arg seed_r1)"/>
@@ -66,6 +72,8 @@
   <include file="$(find path_planning)/launch/includes/planner.launch.xml">
     <arg name="robot" value="r2"/>
     <arg name="algorithm" value="$(arg algorithm_r2)"/>
+    <arg name="map_source" value="$(arg map_source_r2)"/>
+    <arg name="allow_unknown" value="$(arg allow_unknown)"/>
     <arg name="goal" value="$(arg goal_r2)"/>
     <arg name="obstacles" value="$(arg obstacles_r2)"/>
     <arg name="seed" value="$(arg seed_r2)"/>

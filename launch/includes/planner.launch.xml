@@ -11,6 +11,8 @@
   <arg name="smooth" default="false" doc="shortcut-smooth the extracted path (stays in free space)"/>
   <arg name="retries" default="2" doc="on 'no path' after sampling, plan again with the next seed this many times (0: the thesis's single attempt)"/>
   <arg name="visualize_growth" default="false" doc="replay the tree growing in Rviz (10 Hz, after planning)"/>
+  <arg name="map_source" default="world" doc="what to plan on: world (the SDF world) | map (the OccupancyGrid on /map, updates included) | both (the map plus the virtual obstacles)"/>
+  <arg name="allow_unknown" default="false" doc="plans may cross unknown map cells (exploration)"/>
   <arg name="run_id" default="" doc="label of this run in results/runs.csv"/>
   <arg name="results_dir" default="" doc="where runs.csv goes; empty: the package's results/"/>
 
@@ -27,6 +29,8 @@
       <param name="smooth" value="$(arg smooth)"/>
       <param name="visualize_growth" value="$(arg visualize_growth)"/>
       <param name="retries" value="$(arg retries)"/>
+      <param name="map_source" value="$(arg map_source)"/>
+      <param name="allow_unknown" value="$(arg allow_unknown)"/>
       <param name="run_id" value="$(arg run_id)"/>
       <param name="results_dir" value="$(arg results_dir)"/>
       <rosparam param="robots">[r1, r2]</rosparam>

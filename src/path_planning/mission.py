@@ -10,6 +10,7 @@ from typing import Callable, Dict, List, Optional, Sequence
 
 import numpy as np
 
+from path_planning.collision import CollisionChecker, CompositeChecker
 from path_planning.control import ControllerParams, PathFollower
 from path_planning.coordination import Coordinator, CoordinationParams, Peer, parked_obstacles, remaining_path
 from path_planning.metrics import RunRecord
@@ -45,6 +46,7 @@ class Mission:
         self.retries = int(retries)
         self.log = log
         self.checker = make_checker(world, params)   # built once, outside the measured planning time
+        self._own_checker = True
         self.state = State.IDLE
         self.follower: Optional[PathFollower] = None
         self.result: Optional[PlanResult] = None
@@ -58,7 +60,10 @@ class Mission:
     def plan_to(self, goal: Sequence[float], pose: Sequence[float], extra_obstacles=(), run_id: str = "") -> PlanResult:
         """Plan from ``pose`` to ``goal``; on success the robot starts driving, else it stays put."""
         world = self.world.with_boxes(extra_obstacles) if extra_obstacles else self.world
-        checker = make_checker(world, self.params) if extra_obstacles else self.checker
+        checker = self.checker
+        if extra_obstacles:
+            checker = (make_checker(world, self.params) if self._own_checker else CompositeChecker(
+                [checker, make_checker(World(tuple(extra_obstacles), bounds=checker.bounds), self.params)]))
         params = self.params
         if params.seed is not None and self._plans:
             params = replace(params, seed=params.seed + self._plans)  # a replan draws new samples
@@ -100,6 +105,11 @@ class Mission:
         rec = self.record
         rec.status, rec.success, rec.reason = r.status.name, bool(r), r.reason
         rec.iterations, rec.nodes, rec.path_length, rec.plan_time_s = r.iterations, r.nodes, r.length, r.time_s
+
+    def use_checker(self, checker: CollisionChecker) -> None:
+        """Plan on ``checker`` from now on (a map in place of the world's boxes)."""
+        self.checker = checker
+        self._own_checker = False
 
     def cancel(self) -> None:
         """Drop the goal: the robot stops (``tick`` returns zero) until the next ``plan_to``."""

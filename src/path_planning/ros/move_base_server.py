@@ -147,7 +147,9 @@ class MoveBaseServer:
         if state == State.ARRIVED:
             self._end("succeeded", f"arrived, {self.node.mission.record.goal_error:.3f} m from the goal")
         elif state != State.DRIVING:
-            self._end("aborted", "the robot stopped driving before the goal")
+            r = self.node.mission.result
+            why = f"{r.status.value}: {r.reason}" if r is not None and not r else "the robot stopped driving"
+            self._end("aborted", f"replanning failed: {why}")
         elif rospy.get_time() > self._deadline:
             self.node.mission.cancel()
             self._end("aborted", f"timeout: not at the goal within ~goal_timeout="

@@ -37,6 +37,7 @@ from path_planning.mission import Mission, State
 from path_planning.params import ParamError, PlannerParams, load_params
 from path_planning.planners.result import PlanResult
 from path_planning.ros import markers as mk
+from path_planning.ros.map_source import MapSource
 from path_planning.ros.move_base_server import MoveBaseServer
 from path_planning.world import WorldError, build_world, package_root
 
@@ -107,6 +108,7 @@ class PlannerNode:
                                  queue_size=1)
         rospy.Subscriber("move_base_simple/goal", PoseStamped, self._on_goal, queue_size=1)
         rospy.Subscriber(self.contacts_topic, DiagnosticArray, self._on_contacts, queue_size=10)
+        self.map_source = MapSource(self)
         self._publish_world()
         self.move_base = MoveBaseServer(self)
         rospy.loginfo("%s %s: world %s + obstacles '%s' (%d boxes), priority %d of %s", self.robot,
@@ -259,6 +261,7 @@ class PlannerNode:
 
     def spin(self):
         pose = self.wait_for_pose()
+        self.map_source.wait()
         self._publish_reserved(pose)
         if self.goal_param is not None:
             self.start_goal(self.goal_param, pose)
@@ -276,6 +279,7 @@ class PlannerNode:
             if goal is not None:
                 self.move_base.replaced()
                 self.start_goal(goal, pose)
+            self.map_source.tick(pose)
             self.move_base.tick(pose)
             peers = {}
             for other in self.robots:
