@@ -49,7 +49,8 @@ else
   log "venv up to date: $VENV"
 fi
 check=$("$VENV/bin/python3" - 2>&1 <<'PY'
-import numpy, pybullet, rospy, sklearn
+import numpy, pybullet, rospy, sklearn, shapely, trimesh, collada
+assert shapely.__version__ >= "2", f"shapely {shapely.__version__}: the package needs shapely 2"
 assert numpy.__file__.startswith("/usr/") or "/opt/ros" in numpy.__file__, \
     f"numpy must be the system's (Debian's scikit-learn is built against it), not {numpy.__file__}"
 PY

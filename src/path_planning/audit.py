@@ -1,8 +1,9 @@
 """Independent path audit: dense sampling against every obstacle, one obstacle at a time.
 
 Deliberately shares no code with :mod:`path_planning.collision` (different formulas, a plain loop
-over the boxes, no lattice, no acceleration), so tests and benchmarks can re-check what the planners
-return. A path is valid when every sample (every ``step`` metres) is inside the bounds and at least
+over the obstacles, no lattice, no acceleration; polygons through shapely's GEOS distance), so tests
+and benchmarks can re-check what the planners return. Obstacles are the world's shapes: boxes,
+circles and polygons (``World.shapes``). A path is valid when every sample (every ``step`` metres) is inside the bounds and at least
 ``clearance`` from every box — except on the first (last) segment when the start (goal) is inside the
 margin: there the clearance, capped at ``clearance``, must never decrease moving away from the start
 (toward the goal it must never increase), and nothing may be inside a box.
@@ -26,11 +27,21 @@ def _box_distance(px: np.ndarray, py: np.ndarray, box) -> np.ndarray:
     return np.sqrt(ex * ex + ey * ey)
 
 
-def clearance_along(points: np.ndarray, boxes: Sequence) -> np.ndarray:
-    px, py = points[:, 0], points[:, 1]
+def _shape_distance(points: np.ndarray, shape) -> np.ndarray:
+    """Distance from points to one obstacle of any kind; 0 inside."""
+    if hasattr(shape, "geom"):                                   # a polygon footprint
+        import shapely
+        return shapely.distance(shape.geom, shapely.points(points))
+    if hasattr(shape, "radius"):                                 # a circle
+        return np.clip(np.sqrt((points[:, 0] - shape.cx) ** 2 + (points[:, 1] - shape.cy) ** 2) - shape.radius,
+                       0.0, None)
+    return _box_distance(points[:, 0], points[:, 1], shape)
+
+
+def clearance_along(points: np.ndarray, shapes: Sequence) -> np.ndarray:
     d = np.full(len(points), np.inf)
-    for box in boxes:
-        d = np.minimum(d, _box_distance(px, py, box))
+    for shape in shapes:
+        d = np.minimum(d, _shape_distance(points, shape))
     return d
 
 
@@ -46,7 +57,8 @@ def densify(path: np.ndarray, step: float) -> List[np.ndarray]:
 
 def audit_path(path, boxes: Sequence, clearance: float, bounds: Sequence[float],
                step: float = 0.005, tol: float = 1e-6) -> Tuple[bool, str]:
-    """(ok, reason). ``boxes`` are :class:`path_planning.world.Box` objects."""
+    """(ok, reason). ``boxes``: the obstacles, any of :class:`path_planning.world.Box`, ``Circle``,
+    ``Polygon`` (pass ``world.shapes``)."""
     path = np.asarray(path, dtype=float)
     if path.ndim != 2 or path.shape[1] != 2 or len(path) < 1:
         return False, "path must be a (K, 2) array with K >= 1"

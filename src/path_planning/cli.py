@@ -12,7 +12,7 @@ import os
 import sys
 from typing import List, Optional
 
-from .collision import BoxChecker, CompositeChecker, GridChecker
+from .collision import BoxChecker, CompositeChecker, GridChecker, exact_checker
 from .mapio import MapError, load_map
 from .params import ALGORITHMS, EXTRACTIONS, ParamError, PlannerParams, load_params, parse_region
 from .planners import plan
@@ -125,7 +125,7 @@ def main(argv: Optional[List[str]] = None) -> int:
             checker = members[0] if len(members) == 1 else CompositeChecker(members)
             shown = virtual
         else:
-            checker = BoxChecker(world, params.clearance)
+            checker = exact_checker(world, params.clearance)
             shown = world
     except (ParamError, WorldError, MapError, ValueError) as exc:
         print(f"plan: error: {exc}", file=sys.stderr)

@@ -1,7 +1,8 @@
 """Collision checking with clearance: one interface, two implementations.
 
 * :class:`BoxChecker` — exact geometry of points and segments against every box obstacle grown by
-  the clearance (a rounded rectangle; rotated boxes included), vectorized over points × boxes.
+  the clearance (a rounded rectangle; rotated boxes included), vectorized over points × boxes;
+  :class:`ShapeChecker` adds circles and polygons (:func:`exact_checker` picks the one a world needs).
 * :class:`GridChecker` — an occupancy grid (map_server map) inflated by the clearance with a
   Euclidean distance transform; a segment is checked against every cell it passes through.
 * :class:`CompositeChecker` — several checkers at once (a map plus the thesis's virtual obstacles).
@@ -127,11 +128,6 @@ class CollisionChecker:
             last, s0 = float(d[-1]), s1
         return False  # the whole segment stays inside the margin: not a way out
 
-    def nearest_obstacle(self, x: float, y: float) -> Tuple[Optional[str], float]:
-        """(name, distance) of the obstacle nearest to (x, y)."""
-        d = float(self.distance(np.array([[x, y]]))[0])
-        return self.obstacle_at(x, y, margin=max(d, 0.0) + 1e-7), d
-
     def free_field(self, resolution: float) -> Tuple[float, float, float, np.ndarray]:
         """Distances at lattice nodes over the bounds: (x0, y0, h, d[j, i]), node (i, j) at
         (x0 + i·h, y0 + j·h). Cached; the box checker reuses its construction-time lattice."""
@@ -148,6 +144,32 @@ class CollisionChecker:
 
 # --- exact geometry --------------------------------------------------------------------------------
 
+def _box_sdf(dx, dy, c, s, hx, hy):
+    """Signed distance from offsets (dx, dy) to boxes centred at 0 (yaw cos c, sin s, half sizes)."""
+    qx = np.abs(c * dx + s * dy) - hx
+    qy = np.abs(-s * dx + c * dy) - hy
+    return np.hypot(np.maximum(qx, 0.0), np.maximum(qy, 0.0)) + np.minimum(np.maximum(qx, qy), 0.0)
+
+
+def _point_segment(px, py, ax, ay, bx, by):
+    """Distance from points to segments a→b (all broadcastable)."""
+    dx, dy = bx - ax, by - ay
+    dd = dx * dx + dy * dy
+    t = np.clip(((px - ax) * dx + (py - ay) * dy) / np.where(dd > 0.0, dd, 1.0), 0.0, 1.0)
+    return np.hypot(px - ax - t * dx, py - ay - t * dy)
+
+
+def _segments_cross(ax, ay, bx, by, cx, cy, dx, dy):
+    """True where segment a→b and segment c→d intersect (touching included)."""
+    def orient(px, py, qx, qy, rx, ry):
+        return (qx - px) * (ry - py) - (qy - py) * (rx - px)
+    o1, o2 = orient(ax, ay, bx, by, cx, cy), orient(ax, ay, bx, by, dx, dy)
+    o3, o4 = orient(cx, cy, dx, dy, ax, ay), orient(cx, cy, dx, dy, bx, by)
+    return (o1 * o2 <= 0.0) & (o3 * o4 <= 0.0) & ~((o1 == 0) & (o2 == 0) & (o3 == 0) & (o4 == 0)
+                                                    & ((np.maximum(ax, bx) < np.minimum(cx, dx)) | (np.maximum(cx, dx) < np.minimum(ax, bx))
+                                                       | (np.maximum(ay, by) < np.minimum(cy, dy)) | (np.maximum(cy, dy) < np.minimum(ay, by))))
+
+
 class BoxChecker(CollisionChecker):
     """Exact point/segment checks against boxes grown by the clearance (rounded rectangles).
 
@@ -157,6 +179,9 @@ class BoxChecker(CollisionChecker):
     def __init__(self, world: World, clearance: float = 0.3, bounds: Optional[Sequence[float]] = None,
                  lattice: Optional[float] = 0.05):
         super().__init__(clearance, world.bounds if bounds is None else bounds)
+        if type(self) is BoxChecker and not world.boxes_only:
+            raise ValueError(f"{world.source or 'the world'} has circles or polygons: a BoxChecker would ignore "
+                             "them; use exact_checker(world) (a ShapeChecker)")
         self.world = world
         arr = world.box_arrays()
         self.names = [b.name for b in world.boxes]
@@ -169,11 +194,11 @@ class BoxChecker(CollisionChecker):
         self._ch = [(float(cx), float(cy), float(hx), float(hy)) for (cx, cy), (hx, hy) in zip(self.center, self.half)]
         self.lattice = lattice
         self._lat = None
-        if lattice and self.names:
+        if lattice and len(world.shapes):
             self._build_lattice(float(lattice))
 
     def with_clearance(self, clearance: float) -> "BoxChecker":
-        c = BoxChecker(self.world, clearance, self.bounds, lattice=None)
+        c = type(self)(self.world, clearance, self.bounds, lattice=None)
         c.lattice, c._lat = self.lattice, self._lat   # distances do not depend on the clearance
         if self._lat is not None:
             c._lat_field, c._lat_cap = self._lat_field, self._lat_cap
@@ -194,7 +219,7 @@ class BoxChecker(CollisionChecker):
         ny = int(math.ceil((y1 - y0) / h)) + 1
         cap = self.clearance + reach
         field = np.full(nx * ny, cap)
-        a = self._aabb
+        a = self._aabb.reshape(-1, 4)
         i0 = np.clip(np.floor((a[:, 0] - cap - x0) / h), 0, nx - 1).astype(np.int64)
         i1 = np.clip(np.ceil((a[:, 1] + cap - x0) / h), 0, nx - 1).astype(np.int64)
         j0 = np.clip(np.floor((a[:, 2] - cap - y0) / h), 0, ny - 1).astype(np.int64)
@@ -205,13 +230,10 @@ class BoxChecker(CollisionChecker):
         k = np.arange(int(sizes.sum())) - np.repeat(np.cumsum(sizes) - sizes, sizes)
         ii = i0[box] + k % ci[box]
         jj = j0[box] + k // ci[box]
-        dx = x0 + ii * h - self.center[box, 0]
-        dy = y0 + jj * h - self.center[box, 1]
-        c, s = self.cos[box], self.sin[box]
-        qx = np.abs(c * dx + s * dy) - self.half[box, 0]
-        qy = np.abs(-s * dx + c * dy) - self.half[box, 1]
-        d = np.hypot(np.maximum(qx, 0.0), np.maximum(qy, 0.0)) + np.minimum(np.maximum(qx, qy), 0.0)
+        d = _box_sdf(x0 + ii * h - self.center[box, 0], y0 + jj * h - self.center[box, 1],
+                     self.cos[box], self.sin[box], self.half[box, 0], self.half[box, 1])
         np.minimum.at(field, jj * nx + ii, d)
+        self._extend_lattice(field, x0, y0, h, nx, ny, cap)
         self._lat = (x0, y0, h, nx, ny, h * math.sqrt(2.0) / 2.0 + 1e-12, field.tolist())
         self._lat_field = (x0, y0, h, field.reshape(ny, nx))
         self._lat_cap = cap
@@ -292,12 +314,14 @@ class BoxChecker(CollisionChecker):
         near = ((self._aabb[:, 0] - r <= max(pa[0, 0], pb[0, 0])) & (self._aabb[:, 1] + r >= min(pa[0, 0], pb[0, 0])) &
                 (self._aabb[:, 2] - r <= max(pa[0, 1], pb[0, 1])) & (self._aabb[:, 3] + r >= min(pa[0, 1], pb[0, 1])))
         idx = np.flatnonzero(near)
-        if len(idx) == 0:
-            return True
         if len(idx) > 8:
-            return bool(np.all(self.segment_distances(pa, pb, idx) >= r - EPS))
-        ax, ay, bx, by = float(pa[0, 0]), float(pa[0, 1]), float(pb[0, 0]), float(pb[0, 1])
-        return all(self._seg_box_distance(ax, ay, bx, by, i) >= r - EPS for i in idx.tolist())
+            if not np.all(self.segment_distances(pa, pb, idx) >= r - EPS):
+                return False
+        elif len(idx):
+            ax, ay, bx, by = float(pa[0, 0]), float(pa[0, 1]), float(pb[0, 0]), float(pb[0, 1])
+            if not all(self._seg_box_distance(ax, ay, bx, by, i) >= r - EPS for i in idx.tolist()):
+                return False
+        return self._others_clear(pa, pb)
 
     def _seg_box_distance(self, ax: float, ay: float, bx: float, by: float, i: int) -> float:
         """Scalar :meth:`segment_distances` for one segment and one box (few boxes: cheaper than numpy)."""
@@ -331,20 +355,17 @@ class BoxChecker(CollisionChecker):
             best = min(best, math.hypot(qx - lax - t * dx, qy - lay - t * dy))
         return best
 
-    def _local(self, pts: np.ndarray, idx=None) -> np.ndarray:
-        """Points (N, 2) in every box frame (or the boxes ``idx``): (N, M, 2)."""
-        cen, cs, sn = (self.center, self.cos, self.sin) if idx is None else (self.center[idx], self.cos[idx], self.sin[idx])
-        d = pts[:, None, :] - cen[None, :, :]
-        lx = d[..., 0] * cs + d[..., 1] * sn
-        ly = -d[..., 0] * sn + d[..., 1] * cs
-        return np.stack([lx, ly], axis=-1)
+    def _others_clear(self, a: np.ndarray, b: np.ndarray) -> bool:
+        """Exact test of a segment against the obstacles that are not boxes (none here)."""
+        return True
+
+    def _extend_lattice(self, field, x0, y0, h, nx, ny, cap) -> None:
+        """Lower the lattice's distances for obstacles that are not boxes (none here)."""
 
     def _box_distances(self, pts: np.ndarray) -> np.ndarray:
         """Signed distance (N, M) from points to every box (negative inside)."""
-        q = np.abs(self._local(pts)) - self.half
-        outside = np.hypot(np.maximum(q[..., 0], 0.0), np.maximum(q[..., 1], 0.0))
-        inside = np.minimum(np.maximum(q[..., 0], q[..., 1]), 0.0)
-        return outside + inside
+        d = pts[:, None, :] - self.center[None, :, :]
+        return _box_sdf(d[..., 0], d[..., 1], self.cos, self.sin, self.half[:, 0], self.half[:, 1])
 
     def distance(self, pts: np.ndarray) -> np.ndarray:
         pts = np.atleast_2d(np.asarray(pts, dtype=float))
@@ -556,3 +577,128 @@ class CompositeChecker(CollisionChecker):
             if name:
                 return name
         return None
+
+
+class ShapeChecker(BoxChecker):
+    """:class:`BoxChecker` plus exact circles (cylinders, spheres) and polygons (meshes, tilted
+    elements; holes allowed): a circle's clearance is |p − c| − r, a polygon's the distance to its
+    nearest edge (negative inside, by even-odd parity over its rings)."""
+
+    def __init__(self, world: World, clearance: float = 0.3, bounds: Optional[Sequence[float]] = None,
+                 lattice: Optional[float] = 0.05):
+        self.cc = np.array([(c.cx, c.cy) for c in world.circles], float).reshape(-1, 2)
+        self.cr = np.array([c.radius for c in world.circles], float)
+        ea, eb, owner = [], [], []
+        for k, p in enumerate(world.polygons):
+            for ring in p.rings():
+                ea.append(ring)
+                eb.append(np.roll(ring, -1, axis=0))
+                owner.append(np.full(len(ring), k))
+        self.ea = np.concatenate(ea) if ea else np.zeros((0, 2))
+        self.eb = np.concatenate(eb) if eb else np.zeros((0, 2))
+        self.owner = np.concatenate(owner) if owner else np.zeros(0, int)
+        self.poly_aabb = np.array([p.aabb() for p in world.polygons], float).reshape(-1, 4)
+        self.other_names = [c.name for c in world.circles] + [p.name for p in world.polygons]
+        super().__init__(world, clearance, bounds, lattice)
+
+    def _circle_d(self, pts: np.ndarray) -> np.ndarray:
+        return np.hypot(pts[:, None, 0] - self.cc[None, :, 0], pts[:, None, 1] - self.cc[None, :, 1]) - self.cr
+
+    def _polygon_d(self, pts: np.ndarray, which=None) -> np.ndarray:
+        """Signed distance (N, P) to every polygon (or the polygons ``which``)."""
+        P = len(self.poly_aabb)
+        which = np.arange(P) if which is None else np.asarray(which)
+        out = np.full((len(pts), len(which)), np.inf)
+        for col, k in enumerate(which.tolist()):
+            e = self.owner == k
+            a, b = self.ea[e], self.eb[e]
+            px, py = pts[:, 0:1], pts[:, 1:2]
+            d = _point_segment(px, py, a[:, 0], a[:, 1], b[:, 0], b[:, 1]).min(axis=1)
+            up = (a[:, 1] > py) != (b[:, 1] > py)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                xi = a[:, 0] + (py - a[:, 1]) * (b[:, 0] - a[:, 0]) / (b[:, 1] - a[:, 1])
+            inside = np.count_nonzero(up & (xi > px), axis=1) % 2 == 1
+            out[:, col] = np.where(inside, -d, d)
+        return out
+
+    def _all_d(self, pts: np.ndarray) -> np.ndarray:
+        parts = []
+        if len(self.names):
+            parts.append(self._box_distances(pts))
+        if len(self.cr):
+            parts.append(self._circle_d(pts))
+        if len(self.poly_aabb):
+            parts.append(self._polygon_d(pts))
+        return np.concatenate(parts, axis=1) if parts else np.full((len(pts), 0), np.inf)
+
+    def distance(self, pts: np.ndarray) -> np.ndarray:
+        pts = np.atleast_2d(np.asarray(pts, dtype=float))
+        d = self._all_d(pts)
+        return d.min(axis=1) if d.shape[1] else np.full(len(pts), np.inf)
+
+    def _extend_lattice(self, field, x0, y0, h, nx, ny, cap) -> None:
+        aabbs = [c.aabb() for c in self.world.circles] + [p.aabb() for p in self.world.polygons]
+        for k, (ax0, ax1, ay0, ay1) in enumerate(aabbs):      # construction only; a few shapes
+            i = np.arange(max(0, int((ax0 - cap - x0) / h)), min(nx, int(math.ceil((ax1 + cap - x0) / h)) + 1))
+            j = np.arange(max(0, int((ay0 - cap - y0) / h)), min(ny, int(math.ceil((ay1 + cap - y0) / h)) + 1))
+            if not len(i) or not len(j):
+                continue
+            gi, gj = np.meshgrid(i, j)
+            pts = np.column_stack([x0 + gi.ravel() * h, y0 + gj.ravel() * h])
+            if k < len(self.cr):
+                d = np.hypot(pts[:, 0] - self.cc[k, 0], pts[:, 1] - self.cc[k, 1]) - self.cr[k]
+            else:
+                d = self._polygon_d(pts, [k - len(self.cr)])[:, 0]
+            flat = gj.ravel() * nx + gi.ravel()
+            field[flat] = np.minimum(field[flat], d)
+
+    def _others_clear(self, a: np.ndarray, b: np.ndarray) -> bool:
+        return bool(self._others_segments_clear(a, b)[0])
+
+    def _others_segments_clear(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """(N,) True where segment a[i]→b[i] keeps the clearance from every circle and polygon."""
+        r = self.clearance
+        ok = np.ones(len(a), dtype=bool)
+        if len(self.cr):
+            d = _point_segment(self.cc[None, :, 0], self.cc[None, :, 1], a[:, 0:1], a[:, 1:2], b[:, 0:1], b[:, 1:2])
+            ok &= np.all(d - self.cr[None, :] >= r - EPS, axis=1)
+        if len(self.poly_aabb) and ok.any():
+            lo, hi = np.minimum(a, b), np.maximum(a, b)
+            pb = self.poly_aabb
+            near = ((lo[:, 0:1] <= pb[None, :, 1] + r) & (hi[:, 0:1] >= pb[None, :, 0] - r) &
+                    (lo[:, 1:2] <= pb[None, :, 3] + r) & (hi[:, 1:2] >= pb[None, :, 2] - r)) & ok[:, None]
+            for k in np.flatnonzero(near.any(axis=0)).tolist():
+                seg = np.flatnonzero(near[:, k])
+                sa, sb = a[seg], b[seg]
+                inside = self._polygon_d(sa, [k])[:, 0] < r - EPS
+                e = self.owner == k
+                ea, eb = self.ea[e][None], self.eb[e][None]
+                ax, ay, bx, by = sa[:, 0:1], sa[:, 1:2], sb[:, 0:1], sb[:, 1:2]
+                cx, cy, dx, dy = ea[..., 0], ea[..., 1], eb[..., 0], eb[..., 1]
+                cross = _segments_cross(ax, ay, bx, by, cx, cy, dx, dy).any(axis=1)
+                d = np.minimum(np.minimum(_point_segment(ax, ay, cx, cy, dx, dy), _point_segment(bx, by, cx, cy, dx, dy)),
+                               np.minimum(_point_segment(cx, cy, ax, ay, bx, by), _point_segment(dx, dy, ax, ay, bx, by)))
+                bad = inside | cross | (d.min(axis=1) < r - EPS)
+                ok[seg[bad]] = False
+        return ok
+
+    def _segments_clear(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        ok = super()._segments_clear(a, b) if len(self.names) else np.ones(len(a), dtype=bool)
+        idx = np.flatnonzero(ok)
+        if len(idx):
+            ok[idx] = self._others_segments_clear(a[idx], b[idx])
+        return ok
+
+    def obstacle_at(self, x: float, y: float, margin: float = 0.0) -> Optional[str]:
+        d = self._all_d(np.array([[x, y]], dtype=float))[0]
+        if not len(d):
+            return None
+        i = int(np.argmin(d))
+        return (self.names + self.other_names)[i] if d[i] <= margin else None
+
+
+def exact_checker(world: World, clearance: float = 0.3, bounds: Optional[Sequence[float]] = None,
+                  lattice: Optional[float] = 0.05) -> BoxChecker:
+    """The exact checker for a world: the fast :class:`BoxChecker` when it holds only boxes."""
+    cls = BoxChecker if world.boxes_only else ShapeChecker
+    return cls(world, clearance, bounds, lattice)

@@ -245,12 +245,12 @@ def save_map(grid: OccupancyGrid, mapname: str, occ: int = 65, free: int = 25) -
 def grid_from_world(world, resolution: float = 0.05, origin: Tuple[float, float] = (-6.0, -6.0),
                     size: Tuple[float, float] = (12.0, 12.0)) -> OccupancyGrid:
     """Rasterize a box world: a cell is occupied (100) when its centre is inside a box, else free (0)."""
-    from .collision import BoxChecker
+    from .collision import exact_checker
 
     w, h = int(round(size[0] / resolution)), int(round(size[1] / resolution))
     xs = origin[0] + resolution * (np.arange(w) + 0.5)
     ys = origin[1] + resolution * (np.arange(h) + 0.5)
     gx, gy = np.meshgrid(xs, ys)
-    d = BoxChecker(world, 0.0, bounds=(-1e9, 1e9, -1e9, 1e9), lattice=None).distance(np.column_stack([gx.ravel(), gy.ravel()]))
+    d = exact_checker(world, 0.0, bounds=(-1e9, 1e9, -1e9, 1e9), lattice=None).distance(np.column_stack([gx.ravel(), gy.ravel()]))
     data = np.where(d.reshape(h, w) <= 0.0, 100, 0).astype(np.int8)
     return OccupancyGrid(data=data, resolution=resolution, origin=(origin[0], origin[1], 0.0))

@@ -1,11 +1,14 @@
-"""World model: rectangular obstacles in the plane, loaded from a Gazebo SDF world and the
+"""World model: obstacle footprints in the plane, loaded from a Gazebo SDF world and the
 virtual-obstacle sets of ``params/obstacles.yaml``.
 
-The same ``.world`` file is read by the planners and by the simulator, so the walls the robots
-plan around are the walls they bump into. ROS-free.
+The same ``.world`` file is read by the planners and by the simulator, so the walls the robots plan
+around are the walls they bump into: the planners see each collision element's footprint in the
+robot's height band (:class:`Box`, :class:`Circle`, :class:`Polygon`), the simulator the 3-D solids
+(``World.solids``). ROS-free.
 """
 from __future__ import annotations
 
+import logging
 import math
 import os
 import xml.etree.ElementTree as ET
@@ -14,9 +17,11 @@ from typing import Dict, Iterable, List, Optional, Sequence, Tuple
 
 import numpy as np
 
+from path_planning.sdf import pose_matrix
 from path_planning.yamlfile import read_mapping
 
-DEFAULT_BOUNDS = (-6.0, 6.0, -6.0, 6.0)
+BOUNDS_MARGIN = 0.5    # m beyond the obstacles' extent, when the world gives no bounds
+HEIGHT_MARGIN = 0.05   # m above the robot's height: the top of the band in which obstacles count
 
 
 class WorldError(ValueError):
@@ -65,12 +70,73 @@ class Box:
 
 
 @dataclass(frozen=True)
+class Circle:
+    """A round footprint: an upright cylinder, or a sphere's widest slice in the robot's band."""
+
+    name: str
+    cx: float
+    cy: float
+    radius: float
+    z_min: float = 0.0
+    z_max: float = 0.5
+    kind: str = "wall"
+
+    def aabb(self) -> Tuple[float, float, float, float]:
+        r = self.radius
+        return self.cx - r, self.cx + r, self.cy - r, self.cy + r
+
+    def contains(self, x: float, y: float, margin: float = 0.0) -> bool:
+        return math.hypot(x - self.cx, y - self.cy) <= self.radius + margin
+
+
+@dataclass(frozen=True, eq=False)
+class Polygon:
+    """Any other footprint (a mesh's, a tilted element's): a shapely (Multi)Polygon, holes allowed."""
+
+    name: str
+    geom: object
+    z_min: float = 0.0
+    z_max: float = 0.5
+    kind: str = "wall"
+
+    def aabb(self) -> Tuple[float, float, float, float]:
+        x0, y0, x1, y1 = self.geom.bounds
+        return float(x0), float(x1), float(y0), float(y1)
+
+    def rings(self) -> List[np.ndarray]:
+        """Every boundary ring (exteriors and holes), each (K, 2) without the repeated last vertex."""
+        import shapely
+        out = []
+        for part in shapely.get_parts(self.geom):
+            for ring in [part.exterior, *part.interiors]:
+                out.append(np.asarray(ring.coords)[:-1, :2])
+        return out
+
+    def contains(self, x: float, y: float, margin: float = 0.0) -> bool:
+        import shapely
+        return bool(shapely.distance(self.geom, shapely.Point(x, y)) <= margin)
+
+
+@dataclass(frozen=True)
 class World:
-    """A set of box obstacles inside rectangular bounds (x_min, x_max, y_min, y_max)."""
+    """Obstacle footprints inside rectangular bounds (x_min, x_max, y_min, y_max).
+
+    ``boxes`` holds the SDF's upright boxes and the virtual obstacles; ``circles`` and ``polygons``
+    the other footprints. ``solids`` are the 3-D collision elements (for the simulator),
+    ``above_band`` the names of those entirely outside the band, ``skipped`` what was not used and
+    why, ``band`` the robot's height band (z_min, z_max) and ``bounds_from`` where the bounds came from.
+    """
 
     boxes: Tuple[Box, ...] = ()
-    bounds: Tuple[float, float, float, float] = DEFAULT_BOUNDS
+    bounds: Tuple[float, float, float, float] = (-6.0, 6.0, -6.0, 6.0)
     source: str = ""
+    circles: Tuple[Circle, ...] = ()
+    polygons: Tuple[Polygon, ...] = ()
+    solids: tuple = ()
+    band: Tuple[float, float] = (0.0, math.inf)
+    skipped: Tuple[Tuple[str, str], ...] = ()
+    above_band: Tuple[str, ...] = ()
+    bounds_from: str = "explicit"
 
     @property
     def walls(self) -> Tuple[Box, ...]:
@@ -80,25 +146,27 @@ class World:
     def virtual(self) -> Tuple[Box, ...]:
         return tuple(b for b in self.boxes if b.kind == "virtual")
 
+    @property
+    def shapes(self) -> tuple:
+        """Every footprint: boxes, circles, polygons."""
+        return self.boxes + self.circles + self.polygons
+
+    @property
+    def boxes_only(self) -> bool:
+        return not self.circles and not self.polygons
+
     def with_boxes(self, extra: Iterable[Box]) -> "World":
         return replace(self, boxes=self.boxes + tuple(extra))
 
-    def with_bounds(self, bounds: Sequence[float]) -> "World":
-        return replace(self, bounds=tuple(float(v) for v in bounds))
-
-    def in_bounds(self, x: float, y: float) -> bool:
-        x0, x1, y0, y1 = self.bounds
-        return x0 <= x <= x1 and y0 <= y <= y1
-
-    def box_at(self, x: float, y: float, margin: float = 0.0) -> Optional[Box]:
-        """The first obstacle containing (x, y) grown by ``margin``, or None."""
-        for b in self.boxes:
+    def box_at(self, x: float, y: float, margin: float = 0.0):
+        """The first obstacle (any shape) containing (x, y) grown by ``margin``, or None."""
+        for b in self.shapes:
             if b.contains(x, y, margin):
                 return b
         return None
 
     def box_arrays(self) -> Dict[str, np.ndarray]:
-        """Centres, half sizes and yaw cos/sin as arrays, for vectorized geometry."""
+        """Centres, half sizes and yaw cos/sin of the boxes as arrays, for vectorized geometry."""
         n = len(self.boxes)
         out = {
             "center": np.zeros((n, 2)),
@@ -116,87 +184,161 @@ class World:
 
 # --- SDF -----------------------------------------------------------------------------------------
 
-def _pose6(text: Optional[str], where: str) -> Tuple[float, ...]:
-    if text is None or not text.strip():
-        return (0.0,) * 6
-    try:
-        vals = tuple(float(v) for v in text.split())
-    except ValueError:
-        raise WorldError(f"{where}: <pose> '{text.strip()}' is not six numbers") from None
-    if len(vals) != 6:
-        raise WorldError(f"{where}: <pose> '{text.strip()}' has {len(vals)} values, expected 6 (x y z roll pitch yaw)")
-    return vals
-
-
-def _compose(parent: Tuple[float, ...], child: Tuple[float, ...]) -> Tuple[float, ...]:
-    """Planar composition of two poses (x, y, z, roll, pitch, yaw); roll and pitch are carried."""
-    px, py, pz, _, _, pyaw = parent
-    cx, cy, cz, cr, cp, cyaw = child
-    c, s = math.cos(pyaw), math.sin(pyaw)
-    return (px + c * cx - s * cy, py + s * cx + c * cy, pz + cz, cr, cp, pyaw + cyaw)
-
-
-def _wrap(a: float) -> float:
-    return math.atan2(math.sin(a), math.cos(a))
-
-
-def load_world(path: str, bounds: Sequence[float] = DEFAULT_BOUNDS) -> World:
-    """Read every ``<collision>`` box of every model of a Gazebo SDF world as a wall.
-
-    Model pose, link pose and collision pose are composed (yaw included). Poses under
-    ``<state>`` override the model and link poses when present, as Gazebo does when it loads a
-    saved world. Includes (ground plane, sun) and non-box geometry are ignored.
-    """
-    if not os.path.isfile(path):
-        raise WorldError(f"world file not found: {path} (pass an existing .world, e.g. worlds/mundo.world)")
+def robot_height(urdf_path: Optional[str] = None) -> float:
+    """Height [m] of the robot's highest collision point above base_footprint, from its URDF."""
+    path = urdf_path or os.path.join(package_root(), "urdf", "turtlebot3_burger.urdf")
     try:
         root = ET.parse(path).getroot()
-    except ET.ParseError as exc:
-        raise WorldError(f"{path}: malformed XML: {exc}") from None
-    world_el = root.find("world") if root.tag == "sdf" else None
-    if world_el is None:
-        raise WorldError(f"{path}: no <sdf><world> element")
+    except (OSError, ET.ParseError) as exc:
+        raise WorldError(f"robot URDF {path}: {exc}") from None
+    parent = {j.find("child").get("link"): j for j in root.findall("joint") if j.find("child") is not None}
 
-    state_models: Dict[str, Tuple[float, ...]] = {}
-    state_links: Dict[Tuple[str, str], Tuple[float, ...]] = {}
-    for st in world_el.findall("state"):
-        for m in st.findall("model"):
-            mname = m.get("name", "")
-            if m.find("pose") is not None:
-                state_models[mname] = _pose6(m.findtext("pose"), f"{path}: <state> model '{mname}'")
-            for ln in m.findall("link"):
-                if ln.find("pose") is not None:
-                    state_links[(mname, ln.get("name", ""))] = _pose6(
-                        ln.findtext("pose"), f"{path}: <state> link '{mname}::{ln.get('name')}'")
+    def origin(el) -> np.ndarray:
+        o = el.find("origin") if el is not None else None
+        xyz = [float(v) for v in (o.get("xyz", "0 0 0") if o is not None else "0 0 0").split()]
+        rpy = [float(v) for v in (o.get("rpy", "0 0 0") if o is not None else "0 0 0").split()]
+        return pose_matrix(xyz + rpy)
 
-    boxes: List[Box] = []
-    for model in world_el.findall("model"):
-        mname = model.get("name")
-        if not mname:
-            raise WorldError(f"{path}: a <model> has no name attribute")
-        mpose = state_models.get(mname) or _pose6(model.findtext("pose"), f"{path}: model '{mname}'")
-        for link in model.findall("link"):
-            lname = link.get("name") or ""
-            where = f"{path}: link '{mname}::{lname}'"
-            if (mname, lname) in state_links:
-                lpose = state_links[(mname, lname)]  # state link poses are world poses
+    def link_pose(name: str) -> np.ndarray:
+        j = parent.get(name)
+        return np.eye(4) if j is None else link_pose(j.find("parent").get("link")) @ origin(j)
+
+    top = 0.0
+    for link in root.findall("link"):
+        for coll in link.findall("collision"):
+            m = link_pose(link.get("name")) @ origin(coll)
+            g = coll.find("geometry")
+            R, z = m[:3, :3], m[2, 3]
+            if g.find("box") is not None:
+                e = 0.5 * np.abs(R[2]) @ np.array([float(v) for v in g.find("box").get("size").split()])
+            elif g.find("cylinder") is not None:
+                c = g.find("cylinder")
+                r, h, cz = float(c.get("radius")), float(c.get("length")), abs(R[2, 2])
+                e = cz * h / 2.0 + r * math.sqrt(max(0.0, 1.0 - cz * cz))
+            elif g.find("sphere") is not None:
+                e = float(g.find("sphere").get("radius"))
             else:
-                lpose = _compose(mpose, _pose6(link.findtext("pose"), where))
-            for coll in link.findall("collision"):
-                size_el = coll.find("geometry/box/size")
-                if size_el is None:
-                    continue
-                cname = coll.get("name", "")
-                try:
-                    sx, sy, sz = (float(v) for v in (size_el.text or "").split())
-                except ValueError:
-                    raise WorldError(f"{where} collision '{cname}': <box><size> '{size_el.text}' is not three numbers") from None
-                if min(sx, sy, sz) <= 0:
-                    raise WorldError(f"{where} collision '{cname}': box size {sx} {sy} {sz} must be positive")
-                x, y, z, _, _, yaw = _compose(lpose, _pose6(coll.findtext("pose"), f"{where} collision '{cname}'"))
-                boxes.append(Box(name=lname or cname, cx=x, cy=y, size_x=sx, size_y=sy, size_z=sz,
-                                 z=z, yaw=_wrap(yaw), kind="wall"))
-    return World(boxes=tuple(boxes), bounds=tuple(float(v) for v in bounds), source=path)
+                continue
+            top = max(top, z + e)
+    if top <= 0.0:
+        raise WorldError(f"robot URDF {path}: no box, cylinder or sphere collision to take the height from")
+    return top
+
+
+def _extent(shapes) -> Optional[Tuple[float, float, float, float]]:
+    boxes = [s.aabb() for s in shapes]
+    if not boxes:
+        return None
+    a = np.array(boxes)
+    return float(a[:, 0].min()), float(a[:, 1].max()), float(a[:, 2].min()), float(a[:, 3].max())
+
+
+def _sidecar_bounds(path: str) -> Optional[Tuple[float, ...]]:
+    """Bounds from ``<world>.yaml`` beside the world file (``bounds: [x_min, x_max, y_min, y_max]``)."""
+    side = path + ".yaml"
+    if not os.path.isfile(side):
+        return None
+    data = read_mapping(side, WorldError, "world settings file")
+    unknown = set(data) - {"bounds"}
+    if unknown:
+        raise WorldError(f"{side}: unknown key(s) {sorted(unknown)}; known: bounds")
+    return _check_bounds(data.get("bounds"), side)
+
+
+def _check_bounds(b, where: str) -> Tuple[float, float, float, float]:
+    try:
+        x0, x1, y0, y1 = (float(v) for v in b)
+    except (TypeError, ValueError):
+        raise WorldError(f"{where}: bounds {b!r} must be four numbers x_min x_max y_min y_max") from None
+    if not (x0 < x1 and y0 < y1):
+        raise WorldError(f"{where}: bounds {b!r} need x_min < x_max and y_min < y_max")
+    return x0, x1, y0, y1
+
+
+def load_world(path: str, bounds: Optional[Sequence[float]] = None, robot_top: Optional[float] = None,
+               strict: bool = False, warn=None) -> World:
+    """Every collision element of a Gazebo SDF world, its footprint in the robot's height band.
+
+    ``bounds``: explicit (x_min, x_max, y_min, y_max); else ``<path>.yaml``'s ``bounds``; else the
+    extent of every obstacle (in band or not) plus :data:`BOUNDS_MARGIN`. ``robot_top``: the band's
+    top (default: the Burger's URDF height + :data:`HEIGHT_MARGIN`). What cannot be used is listed in
+    ``World.skipped`` and in one warning through ``warn`` (default: :mod:`logging`); ``strict``
+    raises it as a :class:`WorldError` instead.
+    """
+    from .footprint import band_footprint
+    from .sdf import SdfError, SdfReader, model_path
+    if not os.path.isfile(path):
+        raise WorldError(f"world file not found: {path} (pass an existing .world, e.g. worlds/mundo.world)")
+    top = robot_height() + HEIGHT_MARGIN if robot_top is None else float(robot_top)
+    try:
+        content = SdfReader(model_path(path, os.path.join(package_root(), "models"))).world(path)
+    except SdfError as exc:
+        raise WorldError(str(exc)) from None
+    names = _unique_names([s.name for s in content.solids], [s.extra["named"] for s in content.solids])
+    boxes, circles, polys, above = [], [], [], []
+    for s, n in zip(content.solids, names):
+        s.name = n
+        fp = band_footprint(s, 0.0, top)
+        if fp is None:
+            above.append(n)
+        elif isinstance(fp, Box):
+            boxes.append(fp)
+        elif isinstance(fp, Circle):
+            circles.append(fp)
+        else:
+            polys.append(fp)
+    if bounds is not None:
+        b, how = _check_bounds(bounds, path), "explicit"
+    elif _sidecar_bounds(path) is not None:
+        b, how = _sidecar_bounds(path), f"{os.path.basename(path)}.yaml"
+    else:
+        every = [band_footprint(s, -np.inf, np.inf) for s in content.solids]
+        ext = _extent([e for e in every if e is not None])
+        if ext is None:
+            raise WorldError(f"{path}: no obstacle to take the bounds from; pass bounds explicitly"
+                             + (f" (skipped: {_skipped_text(content.skipped)})" if content.skipped else ""))
+        m = BOUNDS_MARGIN
+        b, how = (ext[0] - m, ext[1] + m, ext[2] - m, ext[3] + m), f"obstacle extent + {m} m"
+    world = World(boxes=tuple(boxes), circles=tuple(circles), polygons=tuple(polys), bounds=b, source=path,
+                  band=(0.0, top), skipped=tuple(content.skipped), above_band=tuple(above),
+                  solids=tuple(content.solids), bounds_from=how)
+    if content.skipped:
+        msg = (f"{path}: {len(content.skipped)} element(s) not used: {_skipped_text(content.skipped)}"
+               f" (model path searched for model://: {', '.join(content.search)}; add folders with GAZEBO_MODEL_PATH)")
+        if strict:
+            raise WorldError(msg)
+        (warn or logging.getLogger("path_planning.world").warning)(msg)
+    return world
+
+
+def _skipped_text(skipped) -> str:
+    return "; ".join(f"{el}: {why}" for el, why in skipped)
+
+
+def _unique_names(full: List[str], named: List[bool]) -> List[str]:
+    """Short names for scoped ones (model::…::link::collision): the link (plus the collision when the
+    link has several), after its model's name when ``named`` (an included or nested model), and
+    after as many more enclosing models as make it unique in the world."""
+    parts = [f.split("::") for f in full]
+    per_link: Dict[str, int] = {}
+    for p in parts:
+        per_link["::".join(p[:-1])] = per_link.get("::".join(p[:-1]), 0) + 1
+
+    def cand(p: List[str], n: int) -> str:
+        own = [p[-1]] if per_link["::".join(p[:-1])] > 1 or len(p) < 2 else []
+        return "::".join(p[max(0, len(p) - 1 - n):len(p) - 1] + own)
+
+    k = [2 if n and len(p) > 2 else 1 for p, n in zip(parts, named)]
+    while True:
+        out = [cand(p, n) for p, n in zip(parts, k)]
+        count: Dict[str, int] = {}
+        for o in out:
+            count[o] = count.get(o, 0) + 1
+        dup = [i for i, o in enumerate(out) if count[o] > 1 and k[i] < len(parts[i]) - 1]
+        if not dup:
+            return out
+        for i in dup:
+            k[i] += 1
 
 
 # --- virtual obstacle sets -------------------------------------------------------------------------
@@ -314,9 +456,10 @@ def default_obstacles_path() -> str:
 
 
 def build_world(world_path: Optional[str] = None, obstacles: str = "none",
-                obstacles_path: Optional[str] = None, bounds: Sequence[float] = DEFAULT_BOUNDS) -> Tuple[World, ObstacleSet]:
-    """The planning world: SDF walls plus a named virtual obstacle set. Returns (world, set)."""
-    world = load_world(world_path or default_world_path(), bounds)
+                obstacles_path: Optional[str] = None, bounds: Optional[Sequence[float]] = None,
+                strict: bool = False) -> Tuple[World, ObstacleSet]:
+    """The planning world: SDF obstacles plus a named virtual obstacle set. Returns (world, set)."""
+    world = load_world(world_path or default_world_path(), bounds, strict=strict)
     cat = ObstacleCatalog.load(obstacles_path or default_obstacles_path())
     oset = cat.get(obstacles)
     return world.with_boxes(oset.boxes), oset

@@ -48,11 +48,14 @@ def test_state_pose_overrides_link_pose(tmp_path):
     assert (b.cx, b.cy, b.yaw) == pytest.approx((3.0, 4.0, 0.5))
 
 
-def test_includes_and_non_box_geometry_are_ignored(tmp_path):
+def test_unresolved_include_is_warned_and_a_cylinder_is_a_circle(tmp_path):
     body = ("<include><uri>model://ground_plane</uri></include><model name='m'><link name='L'>"
             "<collision name='c'><geometry><cylinder><radius>1</radius><length>1</length></cylinder></geometry>"
             "</collision></link></model>")
-    assert load_world(_sdf(tmp_path, body)).walls == ()
+    said = []
+    w = load_world(_sdf(tmp_path, body), warn=said.append)
+    assert w.walls == () and [(c.name, c.radius) for c in w.circles] == [("L", 1.0)]
+    assert len(said) == 1 and "model://ground_plane" in said[0]
 
 
 @pytest.mark.parametrize("body,needle", [

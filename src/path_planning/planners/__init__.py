@@ -13,7 +13,7 @@ from typing import Optional, Sequence
 
 import numpy as np
 
-from ..collision import BoxChecker, CollisionChecker
+from ..collision import BoxChecker, CollisionChecker, exact_checker
 from ..params import PlannerParams
 from . import prm, rrt, visibility
 from .problem import Problem
@@ -37,7 +37,7 @@ def make_checker(world, params: Optional[PlannerParams] = None, clearance: Optio
     if hit is not None and hit[0] is world:
         _CHECKERS.move_to_end(key)
         return hit[1]
-    checker = BoxChecker(world, c)
+    checker = exact_checker(world, c)
     _CHECKERS[key] = (world, checker)   # holding the world keeps its id unique while cached
     while len(_CHECKERS) > 4:
         _CHECKERS.popitem(last=False)

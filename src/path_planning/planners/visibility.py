@@ -1,9 +1,15 @@
-"""Optimal reference for box worlds: visibility graph over the inflated obstacles' corners + A*.
+"""Optimal reference: visibility graph over the inflated obstacles' corners + A*.
 
 Each box grown by the clearance is a rounded rectangle; its corner arcs are replaced by the
 circumscribed polygon (``arc_segments`` tangent edges per quarter arc), so the graph's shortest path
 is valid and longer than the exact one by at most ``r·(2m·tan(π/4m) − π/2)`` per quarter turn
-(0.0062 m at r = 0.3, m = 4). Only edges tangent to the obstacle at both polygon ends can be on a
+(0.0062 m at r = 0.3, m = 4). A circle of radius ρ grown by r becomes the regular
+``CIRCLE_SIDES``-gon circumscribing it; a polygon footprint (mesh) is grown by shapely's buffer at
+r/cos(π/4m) with m segments per quarter arc, so its arcs' chords lie outside the true inflated
+region. A taut path around a circle of radius R lengthens by θ·dR when R grows by dR (θ: the angle
+it wraps, < π), so the graph's path is longer than the exact optimum by at most
+π·(ρ + r)·(sec(π/n) − 1) per circle it passes (0.0068 m at ρ = 0.15, r = 0.3, n = 32) and
+π·r·(sec(π/4m) − 1) per polygon corner (0.018 m at r = 0.3, m = 4). Only edges tangent to the obstacle at both polygon ends can be on a
 shortest path, so the others are dropped before collision checking (the reduced visibility graph of
 Lozano-Pérez and Wesley 1979). The obstacle-to-obstacle part is cached per checker. Passages
 between an inflated obstacle and the bounds are not modelled (none exist in the thesis's worlds).
@@ -21,13 +27,38 @@ from .problem import Problem
 from .search import SearchGraph
 
 ARC_SEGMENTS = 4
+CIRCLE_SIDES = 32
+
+
+def circle_excess_bound(radius: float, clearance: float, n: int = CIRCLE_SIDES) -> float:
+    """Upper bound [m] on how much longer than the exact optimum a path around one circle is."""
+    return math.pi * (radius + clearance) * (1.0 / math.cos(math.pi / n) - 1.0)
+
+
+def _other_rings(checker, m: int):
+    """Vertex rings of the inflated circles and polygons of a ShapeChecker's world."""
+    rings = []
+    r = checker.clearance + 1e-7
+    world = checker.world
+    ang = 2 * math.pi * np.arange(CIRCLE_SIDES) / CIRCLE_SIDES
+    for c in world.circles:
+        rad = (c.radius + r) / math.cos(math.pi / CIRCLE_SIDES)
+        rings.append(np.column_stack([c.cx + rad * np.cos(ang), c.cy + rad * np.sin(ang)]))
+    if world.polygons:
+        import shapely
+        for p in world.polygons:
+            grown = shapely.buffer(p.geom, r / math.cos(math.pi / (4 * m)), quad_segs=m)
+            for part in shapely.get_parts(grown):
+                for ring in [part.exterior, *part.interiors]:
+                    rings.append(np.asarray(ring.coords)[:-1, :2])
+    return rings
 
 
 def inflated_polygons(checker: BoxChecker, m: int = ARC_SEGMENTS) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Polygon vertices (V, 2) of every inflated box, CCW, with each vertex's previous and next vertex."""
     r = checker.clearance + 1e-7
     M = len(checker.names)
-    if M == 0:
+    if M == 0 and not getattr(checker, "other_names", None):
         z = np.zeros((0, 2))
         return z, z, z
     if r <= 1e-7:
@@ -45,9 +76,9 @@ def inflated_polygons(checker: BoxChecker, m: int = ARC_SEGMENTS) -> Tuple[np.nd
     wx = checker.center[:, 0:1] + c * local[..., 0] - s * local[..., 1]
     wy = checker.center[:, 1:2] + s * local[..., 0] + c * local[..., 1]
     poly = np.stack([wx, wy], axis=-1)                                        # (M, P, 2)
-    prev = np.roll(poly, 1, axis=1)
-    nxt = np.roll(poly, -1, axis=1)
-    return poly.reshape(-1, 2), prev.reshape(-1, 2), nxt.reshape(-1, 2)
+    rings = list(poly) + (_other_rings(checker, m) if hasattr(checker, "other_names") else [])
+    return (np.concatenate(rings), np.concatenate([np.roll(g, 1, axis=0) for g in rings]),
+            np.concatenate([np.roll(g, -1, axis=0) for g in rings]))
 
 
 def _tangent(v: np.ndarray, pv: np.ndarray, nv: np.ndarray, w: np.ndarray) -> np.ndarray:
