@@ -39,12 +39,15 @@ else
 fi
 
 # 2. venv --------------------------------------------------------------------------------------------
+# The stamp lives in build/ (this checkout's), so checkouts that share one venv (a symlinked .venv)
+# each install what their own requirements.txt lists.
 req_hash=$(sha1sum "$ROOT/tools/requirements.txt" | cut -d' ' -f1)
-if [ ! -x "$VENV/bin/python3" ] || [ "$(cat "$VENV/.requirements.sha1" 2>/dev/null)" != "$req_hash" ]; then
-  log "creating $VENV (system site packages) with $(grep -v '^#' "$ROOT/tools/requirements.txt" | xargs)"
-  "$SYS_PY" -m venv --system-site-packages "$VENV"
+req_stamp="$BUILD/.requirements.sha1"
+if [ ! -x "$VENV/bin/python3" ] || [ "$(cat "$req_stamp" 2>/dev/null)" != "$req_hash" ]; then
+  log "installing into $VENV (system site packages): $(grep -v '^#' "$ROOT/tools/requirements.txt" | xargs)"
+  [ -x "$VENV/bin/python3" ] || "$SYS_PY" -m venv --system-site-packages "$VENV"
   "$VENV/bin/python3" -m pip install -q --disable-pip-version-check --no-deps -r "$ROOT/tools/requirements.txt"
-  echo "$req_hash" > "$VENV/.requirements.sha1"
+  mkdir -p "$BUILD" && echo "$req_hash" > "$req_stamp"
 else
   log "venv up to date: $VENV"
 fi
