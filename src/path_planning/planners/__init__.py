@@ -14,7 +14,7 @@ from typing import Optional, Sequence
 
 import numpy as np
 
-from ..collision import BoxChecker, CollisionChecker
+from ..collision import BoxChecker, CollisionChecker, exact_checker
 from ..params import PlannerParams
 from . import registry
 from .problem import Problem
@@ -31,7 +31,7 @@ def make_checker(world, params: Optional[PlannerParams] = None, clearance: Optio
     """The exact checker of a box world at the parameters' clearance. Its owner holds it and passes it
     to every :func:`plan` call (building it is the expensive part)."""
     c = float(clearance if clearance is not None else (params or PlannerParams()).clearance)
-    return BoxChecker(world, c)
+    return exact_checker(world, c)
 
 
 def plan(world, start: Sequence[float], goal: Sequence[float], params: Optional[PlannerParams] = None,
