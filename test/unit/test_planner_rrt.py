@@ -16,10 +16,9 @@ def test_an_exhausted_budget_is_budget_exhausted_and_names_it():
 
 
 def test_a_time_limit_ends_the_search_before_the_iterations():
-    world, _, checker = env("prueba3")
-    start, goal = QUERIES["prueba3/r1"][2:]
-    p = PlannerParams(algorithm="rrt", iterations=10 ** 5, seed=0, time_limit=0.1, clock="cpu",
-                      precheck=False).with_overrides(sigma=0.1, goal_bias=0.0)
-    r = plan(world, start, goal, p, checker=checker)
-    assert r.status is Status.BUDGET_EXHAUSTED and "0.1 s of cpu time" in r.reason
-    assert 0 < r.iterations < 10 ** 5 and r.time_s < 2.0
+    """The room all seven Prueba 2 obstacles close (precheck off): the tree grows until the time limit."""
+    world, _, checker = env("prueba2_all")
+    p = PlannerParams(algorithm="rrt", iterations=10 ** 5, seed=0, time_limit=0.05, clock="cpu", precheck=False)
+    r = plan(world, (5.0, -4.5), (0.0, -1.5), p, checker=checker)
+    assert r.status is Status.BUDGET_EXHAUSTED and "0.05 s of cpu time" in r.reason
+    assert 0 < r.iterations < 10 ** 5 and r.stats["cpu_s"] < 1.0
