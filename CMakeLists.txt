@@ -26,7 +26,7 @@ catkin_install_python(PROGRAMS
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 
-install(DIRECTORY launch maps params rviz urdf worlds
+install(DIRECTORY launch maps models params rviz urdf worlds
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
 )
 install(PROGRAMS menuTesis.sh
@@ -45,7 +45,9 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/fault_sim_restart.test)
   add_rostest(test/fault_unknown_wall.test)
   add_rostest(test/goal_topic.test)
+  add_rostest(test/map_planning.test)
   add_rostest(test/mapping.test)
+  add_rostest(test/move_base.test)
   add_rostest(test/prueba1_prm.test)
   add_rostest(test/prueba1_rrt.test)
   add_rostest(test/sim_bad_input.test)

@@ -10,13 +10,14 @@ from typing import Callable, Dict, List, Optional, Sequence
 
 import numpy as np
 
+from path_planning.collision import CollisionChecker, CompositeChecker
 from path_planning.control import ControllerParams, PathFollower
 from path_planning.coordination import Coordinator, CoordinationParams, Peer, parked_obstacles, remaining_path
 from path_planning.metrics import RunRecord
 from path_planning.obstacle_layer import ObstacleLayer
 from path_planning.params import PlannerParams
-from path_planning.planners import make_checker, plan
-from path_planning.planners.result import PlanResult, Status
+from path_planning.planners import derive_seed, make_checker, plan
+from path_planning.planners.result import PlanResult
 from path_planning.watchdog import ProgressWatchdog, Verdict, WatchdogParams
 from path_planning.world import World
 
@@ -56,6 +57,7 @@ class Mission:
         self.retries = int(retries)
         self.log = log
         self.checker = make_checker(world, params)   # built once, outside the measured planning time
+        self._own_checker = True
         self.state = State.IDLE
         self.follower: Optional[PathFollower] = None
         self.result: Optional[PlanResult] = None
@@ -80,27 +82,32 @@ class Mission:
         extra_obstacles = list(extra_obstacles) + self.layer.boxes(exclude=pose, exclude_radius=0.15)
         self._layer_seen = self.layer.version
         world = self.world.with_boxes(extra_obstacles) if extra_obstacles else self.world
-        checker = make_checker(world, self.params) if extra_obstacles else self.checker
-        params = self.params
-        if params.seed is not None and self._plans:
-            params = replace(params, seed=params.seed + self._plans)  # a replan draws new samples
+        checker = self.checker
+        if extra_obstacles:
+            checker = (make_checker(world, self.params) if self._own_checker else CompositeChecker(
+                [checker, make_checker(World(tuple(extra_obstacles), bounds=checker.bounds), self.params)]))
+        base = self.params
+        trial = self._plans       # every plan_to (a new goal, a replan) is a trial of its own
         self._plans += 1
         start = (float(pose[0]), float(pose[1]))
-        result = plan(world, start, (float(goal[0]), float(goal[1])), params, checker=checker)
-        attempts = 1
-        while result.status == Status.NO_PATH and attempts <= self.retries and result.iterations > 0:
-            # A sampling planner that ran out of luck (not a query with no path): the next seed.
-            self.log(f"{self.robot} {params.algorithm}: {result.reason}; retrying with seed "
-                     f"{None if params.seed is None else params.seed + 1000 * attempts}")
-            if params.seed is not None:
-                params = replace(params, seed=self.params.seed + 1000 * attempts)
+        attempts = 0
+        while True:
+            # the first plan keeps the configured seed (the thesis's runs repeat exactly); replans and
+            # retries draw streams of their own
+            params = base if base.seed is None or trial == attempts == 0 else \
+                replace(base, seed=derive_seed(base.seed, self.robot, trial, attempts))
             result = plan(world, start, (float(goal[0]), float(goal[1])), params, checker=checker)
             attempts += 1
+            if not result.status.retryable or attempts > self.retries:
+                break
+            # the budget ran out (not a query with no path): another seed may succeed
+            self.log(f"{self.robot} {params.algorithm}: {result.status.name}: {result.reason}; retry {attempts} "
+                     f"of {self.retries} with a new seed")
         replanning = self.record is not None and self.state == State.DRIVING and replan
         if not replanning:
             self.record = RunRecord(run_id=run_id, robot=self.robot, algorithm=params.algorithm,
                                     seed=result.seed, sigma=params.rrt.sigma if params.algorithm == "rrt" else None,
-                                    iterations_budget=params.iterations, start_x=start[0], start_y=start[1],
+                                    iterations_budget=params.budget(), start_x=start[0], start_y=start[1],
                                     goal_x=float(goal[0]), goal_y=float(goal[1]))
             self._fill_plan_columns(result)
             self.record.attempts = attempts
@@ -124,6 +131,16 @@ class Mission:
         rec = self.record
         rec.status, rec.success, rec.reason = r.status.name, bool(r), r.reason
         rec.iterations, rec.nodes, rec.path_length, rec.plan_time_s = r.iterations, r.nodes, r.length, r.time_s
+
+    def use_checker(self, checker: CollisionChecker) -> None:
+        """Plan on ``checker`` from now on (a map in place of the world's boxes)."""
+        self.checker = checker
+        self._own_checker = False
+
+    def cancel(self) -> None:
+        """Drop the goal: the robot stops (``tick`` returns zero) until the next ``plan_to``."""
+        self.state = State.IDLE
+        self.follower = None
 
     # -- driving -------------------------------------------------------------------------------------
     def remaining(self, pose: Sequence[float]) -> np.ndarray:

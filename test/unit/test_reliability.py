@@ -111,7 +111,7 @@ def run_in_sim(sim_world, goal=(1.5, 0.0), t_max=120.0):
     from path_planning.sim import RobotSpec, SimParams, resolve_paths
     from path_planning.sim.simulator import Simulator
 
-    world = load_world(os.path.join(WORLDS, "one_wall.world"))      # the planner's: no unknown wall
+    world = load_world(os.path.join(WORLDS, "one_wall.world"), bounds=(-4.0, 4.0, -4.0, 4.0))  # no unknown wall
     params = load_params().with_overrides(algorithm="rrt", seed=3, iterations=3000)
     log = []
     m = Mission("r1", world, params, watchdog=WatchdogParams(patience=8.0), log=log.append)
