@@ -14,7 +14,7 @@ from path_planning.collision import CollisionChecker, CompositeChecker
 from path_planning.control import ControllerParams, PathFollower
 from path_planning.coordination import Coordinator, CoordinationParams, Peer, parked_obstacles, remaining_path
 from path_planning.metrics import RunRecord
-from path_planning.obstacle_layer import ObstacleLayer
+from path_planning.obstacle_layer import ObstacleLayer, ObstacleLayerParams
 from path_planning.params import PlannerParams
 from path_planning.planners import derive_seed, make_checker, plan
 from path_planning.planners.result import PlanResult
@@ -47,7 +47,7 @@ class Mission:
                  controller: Optional[ControllerParams] = None,
                  coordination: Optional[CoordinationParams] = None,
                  replan_after: float = 3.0, retries: int = 0, log: Callable[[str], None] = lambda s: None,
-                 watchdog: Optional[WatchdogParams] = None):
+                 watchdog: Optional[WatchdogParams] = None, layer: Optional[ObstacleLayerParams] = None):
         self.robot = robot
         self.world = world
         self.params = params
@@ -66,7 +66,7 @@ class Mission:
         self._blocked_time = 0.0
         self._last_pose: Optional[np.ndarray] = None
         self._plans = 0
-        self.layer = ObstacleLayer(world)
+        self.layer = ObstacleLayer(world, layer)
         self.watchdog = ProgressWatchdog(watchdog or WatchdogParams())
         self._layer_seen = self.layer.version
         self._settle = 0.0

@@ -10,31 +10,35 @@ whether a path runs through one of them at the planner's clearance. ROS-free.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
-from typing import Dict, List, Optional, Sequence, Tuple
+from dataclasses import dataclass
+from typing import Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
 from path_planning.collision import BoxChecker
+from path_planning.paramspec import ParamSet, param, reject_unknown
 from path_planning.world import Box, World
 
 CLICKED_BOX_SIZE = 0.3   # m, side of a box dropped from rviz (the planners' and the simulator's)
 
 
 @dataclass(frozen=True)
-class ObstacleLayerParams:
-    resolution: float = 0.1    # m, cell side
-    margin: float = 0.1        # m, a hit this close to a known wall is that wall (noise, tf lag)
-    robot_radius: float = 0.2  # m, hits this close to another robot's centre are that robot
-    max_range: float = 3.0     # m, farther hits are ignored (the LDS-01 is noisy near its 3.5 m limit)
-    hits: int = 2              # scans that must mark a cell before it is an obstacle
-    clear_after: int = 3       # scans that must see through a cell before it is dropped
+class ObstacleLayerParams(ParamSet):
+    """The planner node's ``~obstacle_layer`` dict (unknown keys rejected)."""
 
-    def __post_init__(self):
-        for f in fields(self):
-            v = getattr(self, f.name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                raise ValueError(f"obstacle layer param {f.name}={v!r} must be a positive number")
+    PREFIX = "obstacle_layer"
+    resolution: float = param(0.1, "cell side", "m", 0.0, lo_open=True)
+    margin: float = param(0.1, "a hit this close to a known wall is that wall (noise, tf lag)", "m", 0.0)
+    robot_radius: float = param(0.2, "hits this close to another robot's centre are that robot", "m", 0.0)
+    max_range: float = param(3.0, "farther hits are ignored (the LDS-01 is noisy near its 3.5 m limit)", "m", 0.0,
+                             lo_open=True)
+    hits: int = param(2, "scans that must mark a cell before it is an obstacle", "", 1, integer=True)
+    clear_after: int = param(3, "scans that must see through a cell before it is dropped", "", 1, integer=True)
+
+    @classmethod
+    def from_dict(cls, d: Mapping) -> "ObstacleLayerParams":
+        reject_unknown(d, cls.names(), "obstacle_layer.")
+        return cls(**d)
 
 
 class ObstacleLayer:

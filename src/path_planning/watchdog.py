@@ -9,21 +9,24 @@ from __future__ import annotations
 import enum
 import math
 from dataclasses import dataclass
+from typing import Mapping
+
+from path_planning.paramspec import ParamSet, param, reject_unknown
 
 
 @dataclass(frozen=True)
-class WatchdogParams:
-    patience: float = 10.0           # s of sim time without progress before a recovery
-    progress_distance: float = 0.1   # m closer to the goal that counts as progress
-    recoveries: int = 1              # replans without progress before ABORTED
+class WatchdogParams(ParamSet):
+    """The planner node's ``~watchdog`` dict (unknown keys rejected)."""
 
-    def __post_init__(self):
-        if not (math.isfinite(self.patience) and self.patience > 0):
-            raise ValueError(f"watchdog patience={self.patience!r} must be a positive number of s")
-        if not (math.isfinite(self.progress_distance) and self.progress_distance > 0):
-            raise ValueError(f"watchdog progress_distance={self.progress_distance!r} must be a positive number of m")
-        if int(self.recoveries) != self.recoveries or self.recoveries < 0:
-            raise ValueError(f"watchdog recoveries={self.recoveries!r} must be an integer >= 0")
+    PREFIX = "watchdog"
+    patience: float = param(10.0, "sim time without progress before a recovery", "s", 0.0, lo_open=True)
+    progress_distance: float = param(0.1, "closer to the goal that counts as progress", "m", 0.0, lo_open=True)
+    recoveries: int = param(1, "replans without progress before ABORTED", "", 0, integer=True)
+
+    @classmethod
+    def from_dict(cls, d: Mapping) -> "WatchdogParams":
+        reject_unknown(d, cls.names(), "watchdog.")
+        return cls(**d)
 
 
 class Verdict(enum.Enum):

@@ -29,11 +29,16 @@ def test_watchdog_recovers_then_aborts_without_progress_and_waiting_does_not_cou
     assert Verdict.ABORT in verdicts and "no progress for 2.0 s" in w.reason and "after 1 replan" in w.reason
 
 
-def test_watchdog_params_are_checked():
+def test_watchdog_and_layer_params_are_checked():
     with pytest.raises(ValueError, match="patience"):
         WatchdogParams(patience=0)
     with pytest.raises(ValueError, match="recoveries"):
         WatchdogParams(recoveries=-1)
+    with pytest.raises(ValueError, match="did you mean 'watchdog.patience'"):
+        WatchdogParams.from_dict({"patiance": 5})
+    with pytest.raises(ValueError, match="did you mean 'obstacle_layer.margin'"):
+        ObstacleLayerParams.from_dict({"margn": 0.2})
+    assert ObstacleLayerParams.from_dict({"hits": 3}).hits == 3
 
 
 # -- liveness --------------------------------------------------------------------------------------

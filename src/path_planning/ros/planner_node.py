@@ -36,13 +36,15 @@ from path_planning.coordination import CoordinationParams, Peer
 from path_planning.liveness import Liveness
 from path_planning.metrics import append_csv
 from path_planning.mission import Mission, State
+from path_planning.obstacle_layer import ObstacleLayerParams
 from path_planning.params import ParamError, PlannerParams, load_params
 from path_planning.planners import registry
 from path_planning.planners.result import PlanResult
 from path_planning.ros import markers as mk
-from path_planning.ros.faults import TimeGuard
+from path_planning.ros.faults import TimeGuard, revive_timer
 from path_planning.ros.map_source import MapSource
 from path_planning.ros.move_base_server import MoveBaseServer
+from path_planning.watchdog import WatchdogParams
 from path_planning.world import WorldError, build_world, package_root
 
 # flat private params the node reads: the shared ones and every registered planner's (routed to the chosen one)
@@ -86,10 +88,15 @@ class PlannerNode:
             controller = ControllerParams.from_dict(ctrl) if ctrl else ControllerParams()
         except ValueError as exc:
             raise ConfigError(f"~controller: {exc}") from None
+        try:
+            watchdog = WatchdogParams.from_dict(rospy.get_param("~watchdog", {}) or {})
+            layer = ObstacleLayerParams.from_dict(rospy.get_param("~obstacle_layer", {}) or {})
+        except (ValueError, TypeError) as exc:
+            raise ConfigError(str(exc)) from None
         self.mission = Mission(self.robot, world, self.params, priority=self.robots.index(self.robot),
                                controller=controller, coordination=CoordinationParams(),
                                retries=int(rospy.get_param("~retries", 2)),
-                               log=lambda s: rospy.loginfo(s))
+                               log=lambda s: rospy.loginfo(s), watchdog=watchdog, layer=layer)
         self.rate_hz = controller.rate
 
         self.goal_param = rospy.get_param("~goal", None)
@@ -350,6 +357,7 @@ class PlannerNode:
         where the robot now is (the same goal, replanned), or exit non-zero if tf does not return."""
         self._stop()
         self.tf_buffer.clear()
+        revive_timer(self.move_base.server.action_server, "status_timer", f"{self.robot} move_base status timer")
         now = rospy.Time.now().to_sec()
         self.liveness.reset(now, time.monotonic())
         pose = self.wait_for_pose()
