@@ -357,7 +357,6 @@ class PlannerNode:
         where the robot now is (the same goal, replanned), or exit non-zero if tf does not return."""
         self._stop()
         self.tf_buffer.clear()
-        revive_timer(self.move_base.server.action_server, "status_timer", f"{self.robot} move_base status timer")
         now = rospy.Time.now().to_sec()
         self.liveness.reset(now, time.monotonic())
         pose = self.wait_for_pose()
@@ -387,6 +386,8 @@ class PlannerNode:
                 rate = rospy.Rate(self.rate_hz)
                 continue
             dt, last_t = now - last_t, now
+            # actionlib's status timer dies on a jump back in time, possibly after we resumed
+            revive_timer(self.move_base.server.action_server, "status_timer", f"{self.robot} move_base status timer")
             pose = self.pose_of(self.robot)
             if pose is None:
                 if not stale and self.mission.state == State.DRIVING:
