@@ -1,23 +1,32 @@
-"""Two or more robots on crossing paths: fixed-priority reservation of the remaining path.
+"""N robots on crossing, head-on or shared paths: ranked path reservation, giving way to a siding,
+and a deadlock detector with a resolution. ROS-free.
 
-Every robot announces its *remaining* path (from where it is to its goal). A robot yields to every
-robot of higher priority (a lower ``priority`` number): it does not enter a stretch of its own path
-that passes within ``safe_distance`` of a higher-priority robot's remaining path, and waits before
-it until that robot has gone by (its remaining path no longer comes near). A robot already inside
-such a stretch keeps moving, to get out of it. As a last guard, any robot stops while another robot
-is closer than ``stop_distance`` in front of it. Priorities are fixed, so two robots never wait for
-each other: the highest-priority robot never yields on a reservation, and the others only wait for
-robots that are moving on.
+Every robot announces its *remaining* path (from where it is to its goal) and its *rank*: robots
+still on their way to their goal rank by their fleet priority (a lower number first); parked robots
+(arrived or idle) and robots returning to a goal they reached once rank below every robot on its way.
+Against every peer of higher rank a robot applies, in order:
 
-A robot parked on the goal of its path announces a one-point path, so that others keep clear of it.
-A robot that waits for a parked robot would wait for ever: ``blocked_by_parked`` names it, and the
-caller replans with :func:`parked_obstacles` added to its world. ROS-free.
+1. **Give way.** A robot standing inside the band (``safe_distance``) around a higher-ranked,
+   non-parked peer's remaining path is in its way: it drives to a *siding*, a free point outside the
+   band of every higher-ranked path (:func:`siding_candidates`), and from there plans to its goal
+   again. This is what resolves a head-on swap in a corridor too narrow to pass, a swap of places,
+   and a parked robot standing on someone's path.
+2. **Reservation.** A robot does not enter the band of a higher-ranked peer's remaining path: it waits
+   at its edge until that peer has gone by. A robot already inside a band keeps moving, to get out.
+3. **Emergency stop.** A robot stops while a peer is closer than ``stop_distance`` ahead of it (a
+   higher-ranked one, or any that stands on its own path ahead).
+
+The top-ranked moving robot never waits on a reservation, every robot in its way leaves it, and an
+arrived robot drops below every robot still moving, so every robot arrives in turn. What the rules
+cannot foresee (a siding that cannot be reached, a peer that replans onto a robot) shows as a robot
+that makes no progress while it waits: :class:`DeadlockDetector` names it and the mission resolves it
+(give way to a higher-ranked blocker, replan around a parked one with its corridor blocked).
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import Dict, Optional, Sequence
+from dataclasses import dataclass, field
+from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -28,23 +37,52 @@ class CoordinationParams:
     stop_distance: float = 0.4    # m, centre to centre, ahead of the robot: emergency stop
     lookahead: float = 0.25       # m, how far ahead of the robot a conflict makes it wait
     resolution: float = 0.05      # m, sampling of the own path
+    siding_margin: float = 0.15   # m, a siding lies this much outside every band it avoids
+    siding_radius: float = 4.0    # m, sidings are searched this far from the robot
+    siding_step: float = 0.15     # m, grid of the siding search
+    deadlock_after: float = 6.0   # s of sim time waiting without progress before a deadlock is declared
+    progress: float = 0.05        # m, moving this far counts as progress
 
     def __post_init__(self):
-        for name in ("safe_distance", "stop_distance", "lookahead", "resolution"):
+        for name in ("safe_distance", "stop_distance", "lookahead", "resolution", "siding_margin",
+                     "siding_radius", "siding_step", "deadlock_after", "progress"):
             v = getattr(self, name)
-            if not (math.isfinite(v) and v > 0):
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise ValueError(f"coordination param {name}={v!r} must be a positive number")
 
 
 @dataclass(frozen=True)
 class Peer:
-    """What a robot knows of another: its priority, pose (x, y, theta) and remaining path."""
+    """What a robot knows of another: priority, pose (x, y, theta), remaining path, and whether it is
+    parked (arrived or idle: it will not move on by itself) or returning to a goal it reached once."""
 
     name: str
     priority: int
     pose: Sequence[float]
     remaining: np.ndarray   # (K, 2), K >= 1
-    parked: bool = False    # arrived (or idle): it will not move on by itself
+    parked: bool = False
+    returning: bool = False
+
+    @property
+    def rank(self) -> Tuple[int, int, str]:
+        return rank_of(self.priority, self.parked or self.returning, self.name)
+
+
+def rank_of(priority: int, done: bool, name: str) -> Tuple[int, int, str]:
+    """Lower ranks first: robots on their way by priority, then parked/returning ones (name breaks ties)."""
+    return (1 if done else 0, int(priority), name)
+
+
+@dataclass
+class Decision:
+    """One control step's coordination outcome: ``scale`` 1 to go, 0 to wait (``waiting_for`` whom,
+    ``reason`` why); ``give_way_to`` names the peers whose band the robot must leave."""
+
+    scale: float = 1.0
+    reason: str = ""
+    waiting_for: Optional[str] = None
+    blocked_by_parked: Optional[str] = None
+    give_way_to: List[str] = field(default_factory=list)
 
 
 def point_to_polyline(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
@@ -74,48 +112,76 @@ def remaining_path(path: np.ndarray, position: Sequence[float]) -> np.ndarray:
     return np.vstack([closest[i], path[i + 1:]])
 
 
+def in_way(point: Sequence[float], peer: Peer, distance: float) -> bool:
+    """Whether ``point`` lies within ``distance`` of ``peer``'s remaining path, not counting the
+    stretch just behind the peer (a robot following it is not in its way)."""
+    rem = np.asarray(peer.remaining, dtype=float).reshape(-1, 2)
+    p = np.asarray(point[:2], dtype=float)
+    if len(rem) < 2 or point_to_polyline(p[None], rem)[0] >= distance:
+        return False
+    if float(np.dot(p - rem[0], rem[1] - rem[0])) >= 0.0:
+        return True
+    return bool(point_to_polyline(p[None], _from_arc(rem, distance))[0] < distance)
+
+
+def _from_arc(poly: np.ndarray, s0: float) -> np.ndarray:
+    """The polyline from arc length ``s0`` on (its last point when shorter)."""
+    seg = np.linalg.norm(np.diff(poly, axis=0), axis=1)
+    cum = np.concatenate([[0.0], np.cumsum(seg)])
+    if s0 >= cum[-1]:
+        return poly[-1:].copy()
+    start = np.array([np.interp(s0, cum, poly[:, 0]), np.interp(s0, cum, poly[:, 1])])
+    return np.vstack([start, poly[cum > s0]])
+
+
 class Coordinator:
-    """Decides, at each control step, whether a robot may move (speed scale 1) or must wait (0)."""
+    """Decides, at each control step, whether a robot may move, must wait, or must give way."""
 
     def __init__(self, name: str, priority: int, params: Optional[CoordinationParams] = None):
         self.name = name
         self.priority = int(priority)
         self.params = params or CoordinationParams()
-        self.reason = ""
-        self.blocked_by_parked: Optional[str] = None
 
-    def speed_scale(self, pose: Sequence[float], own_remaining: np.ndarray, peers: Dict[str, Peer]) -> float:
-        """1.0 to go on, 0.0 to wait; ``self.reason`` says whom the robot waits for."""
+    def decide(self, pose: Sequence[float], own_remaining: np.ndarray, peers: Dict[str, Peer],
+               done: bool = False, siding: Optional[Sequence[float]] = None) -> Decision:
+        """The decision for a robot at ``pose`` with ``own_remaining`` path; ``done``: it is parked or
+        returning (ranks low); ``siding``: the point it is giving way to (checked instead of the pose)."""
         p = self.params
+        me = rank_of(self.priority, done, self.name)
         x, y, th = float(pose[0]), float(pose[1]), float(pose[2])
-        self.reason = ""
-        self.blocked_by_parked = None
-        for peer in peers.values():
-            if peer.name == self.name:
-                continue
-            dx, dy = peer.pose[0] - x, peer.pose[1] - y
+        others = [q for q in peers.values() if q.name != self.name]
+        higher = sorted((q for q in others if q.rank < me), key=lambda q: q.rank)
+        out = Decision()
+        probe_point = (x, y) if siding is None else siding
+        out.give_way_to = [q.name for q in higher if not q.parked and in_way(probe_point, q, p.safe_distance)]
+        own = np.asarray(own_remaining, dtype=float).reshape(-1, 2)
+        for q in others:
+            dx, dy = q.pose[0] - x, q.pose[1] - y
             dist = math.hypot(dx, dy)
             ahead = dx * math.cos(th) + dy * math.sin(th) > 0.0
-            if dist < p.stop_distance and ahead and (peer.priority < self.priority or self._peer_in_my_way(peer, own_remaining)):
-                self.reason = f"{peer.name} {dist:.2f} m ahead"
-                self.blocked_by_parked = peer.name if peer.parked else None
-                return 0.0
-        own = np.asarray(own_remaining, dtype=float).reshape(-1, 2)
+            if dist < p.stop_distance and ahead and (q.rank < me or self._peer_in_my_way(q, own)):
+                return self._wait(out, q, f"{q.name} {dist:.2f} m ahead")
         probe = self._ahead(own, p.lookahead)
-        for peer in sorted(peers.values(), key=lambda q: q.priority):
-            if peer.name == self.name or peer.priority >= self.priority:
+        for q in higher:
+            if q.parked:
                 continue
-            d = point_to_polyline(probe, peer.remaining)
+            d = point_to_polyline(probe, q.remaining)
             if d[0] >= p.safe_distance and np.any(d < p.safe_distance):
-                self.reason = f"yielding to {peer.name} (its path crosses mine ahead)"
-                self.blocked_by_parked = peer.name if peer.parked else None
-                return 0.0
-        return 1.0
+                return self._wait(out, q, f"yielding to {q.name} (its path crosses mine ahead)")
+        return out
+
+    @staticmethod
+    def _wait(out: Decision, q: Peer, reason: str) -> Decision:
+        out.scale, out.reason, out.waiting_for = 0.0, reason, q.name
+        out.blocked_by_parked = q.name if q.parked else None
+        return out
 
     def _peer_in_my_way(self, peer: Peer, own: np.ndarray) -> bool:
-        own = np.asarray(own, dtype=float).reshape(-1, 2)
+        """The path ahead comes nearer the peer than the robot is now, and within ``stop_distance``
+        (a path leading away from a close peer is not blocked by it)."""
         probe = self._ahead(own, self.params.stop_distance + self.params.lookahead)
-        return bool(np.min(np.linalg.norm(probe - np.asarray(peer.pose[:2]), axis=1)) < self.params.stop_distance)
+        d = np.linalg.norm(probe - np.asarray(peer.pose[:2]), axis=1)
+        return bool(len(d) > 1 and np.min(d[1:]) < min(self.params.stop_distance, d[0] - 1e-3))
 
     def _ahead(self, own: np.ndarray, length: float) -> np.ndarray:
         """Points every ``resolution`` along the first ``length`` metres of ``own``."""
@@ -124,17 +190,75 @@ class Coordinator:
         seg = np.linalg.norm(np.diff(own, axis=0), axis=1)
         cum = np.concatenate([[0.0], np.cumsum(seg)])
         s = np.arange(0.0, min(length, cum[-1]) + 1e-9, self.params.resolution)
-        x = np.interp(s, cum, own[:, 0])
-        y = np.interp(s, cum, own[:, 1])
-        return np.column_stack([x, y])
+        return np.column_stack([np.interp(s, cum, own[:, 0]), np.interp(s, cum, own[:, 1])])
+
+
+def siding_candidates(checker, pose: Sequence[float], avoid_paths: Sequence[np.ndarray],
+                      avoid_points: Sequence[Sequence[float]], params: Optional[CoordinationParams] = None,
+                      radius: Optional[float] = None) -> np.ndarray:
+    """Free points (nearest first) within ``radius`` of ``pose`` that lie ``safe_distance +
+    siding_margin`` away from every path in ``avoid_paths`` and ``safe_distance`` from every point of
+    ``avoid_points`` (other robots, their goals): where a robot can wait while the others pass."""
+    p = params or CoordinationParams()
+    r = float(radius or p.siding_radius)
+    g = np.arange(-r, r + 1e-9, p.siding_step)
+    gx, gy = np.meshgrid(g, g)
+    pts = np.column_stack([gx.ravel(), gy.ravel()]) + np.asarray(pose[:2], dtype=float)
+    d0 = np.linalg.norm(pts - np.asarray(pose[:2], dtype=float), axis=1)
+    keep = d0 <= r
+    for path in avoid_paths:
+        keep &= point_to_polyline(pts, path) >= p.safe_distance + p.siding_margin
+    for q in avoid_points:
+        keep &= np.linalg.norm(pts - np.asarray(q[:2], dtype=float), axis=1) >= p.safe_distance
+    pts, d0 = pts[keep], d0[keep]
+    if len(pts):
+        free = checker.points_free(pts)
+        pts, d0 = pts[free], d0[free]
+    return pts[np.argsort(d0, kind="stable")]
+
+
+def robot_box(name: str, xy: Sequence[float], half: float):
+    """A square virtual obstacle of half-side ``half`` on a robot at ``xy``, for planning around it."""
+    from path_planning.world import Box
+
+    return Box(name=f"robot_{name}", cx=float(xy[0]), cy=float(xy[1]), size_x=2 * half, size_y=2 * half,
+               kind="virtual")
 
 
 def parked_obstacles(peers: Dict[str, "Peer"], clearance: float, params: Optional[CoordinationParams] = None):
-    """Square virtual obstacles on the parked peers, sized so that a path planned at ``clearance``
+    """Square virtual obstacles on the given peers, sized so that a path planned at ``clearance``
     around them passes at least ``safe_distance`` from their centres."""
-    from path_planning.world import Box
-
     p = params or CoordinationParams()
     half = max(p.safe_distance - clearance, 0.0) + 0.05
-    return [Box(name=f"robot_{q.name}", cx=float(q.pose[0]), cy=float(q.pose[1]), size_x=2 * half,
-                size_y=2 * half, kind="virtual") for q in peers.values() if q.parked]
+    return [robot_box(q.name, q.pose, half) for q in peers.values()]
+
+
+class DeadlockDetector:
+    """Robots that wait on each other: this robot waits, and neither it nor the peer it waits for
+    makes progress, for ``deadlock_after`` s of sim time. ``update`` then returns that peer (once per
+    period), else None. Waiting for a peer that moves on is not a deadlock."""
+
+    def __init__(self, params: Optional[CoordinationParams] = None):
+        self.params = params or CoordinationParams()
+        self.reset()
+
+    def reset(self, pose: Optional[Sequence[float]] = None) -> None:
+        self._anchor = None if pose is None else np.asarray(pose[:2], dtype=float)
+        self._peer_anchor: Optional[np.ndarray] = None
+        self._waited = 0.0
+
+    def update(self, pose: Sequence[float], waiting_for: Optional[Peer], dt: float) -> Optional[str]:
+        xy = np.asarray(pose[:2], dtype=float)
+        q = None if waiting_for is None else np.asarray(waiting_for.pose[:2], dtype=float)
+        moved = (self._anchor is None or np.linalg.norm(xy - self._anchor) > self.params.progress
+                 or self._peer_anchor is None or q is None
+                 or np.linalg.norm(q - self._peer_anchor) > self.params.progress)
+        if waiting_for is None or moved:
+            self.reset(xy)
+            self._peer_anchor = q
+            return None
+        self._waited += dt
+        if self._waited >= self.params.deadlock_after:
+            self._waited = 0.0
+            return waiting_for.name
+        return None

@@ -1,47 +1,75 @@
-"""One robot's mission: plan from where it is to a goal, then drive the path, yielding to robots of
-higher priority. The planner node is a thin ROS shell around this class. ROS-free.
+"""One robot's mission: plan from where it is to a goal, then drive the path, coordinating with the
+other robots of the fleet (:mod:`path_planning.coordination`: yield, give way to a siding, resolve
+deadlocks). The planner node is a thin ROS shell around this class. ROS-free.
 """
 from __future__ import annotations
 
 import enum
-import math
-from dataclasses import replace
-from typing import Callable, Dict, List, Optional, Sequence
+from dataclasses import dataclass, field, replace
+from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
 from path_planning.control import ControllerParams, PathFollower
-from path_planning.coordination import Coordinator, CoordinationParams, Peer, parked_obstacles, remaining_path
+from path_planning.coordination import (CoordinationParams, Coordinator, DeadlockDetector, Peer,
+                                        parked_obstacles, rank_of, remaining_path, robot_box,
+                                        siding_candidates)
 from path_planning.metrics import RunRecord
 from path_planning.params import PlannerParams
 from path_planning.planners import make_checker, plan
 from path_planning.planners.result import PlanResult, Status
 from path_planning.world import World
 
+SIDING_TRIES = 12   # nearest siding candidates tried before giving up for this step
+
 
 class State(enum.Enum):
     IDLE = "idle"          # no goal yet, or the last goal was refused / not reachable
-    DRIVING = "driving"
+    DRIVING = "driving"    # to the goal, or to a siding while giving way (``Mission.siding``)
     ARRIVED = "arrived"
+
+
+@dataclass(frozen=True)
+class Event:
+    """Something a control step did: ``kind`` is replanned | arrived | blocked | gave_way | deadlock."""
+
+    kind: str
+    detail: str = ""
+
+
+@dataclass
+class Tick:
+    """What ``Mission.tick`` returns: the (u, w) command and what happened in this step."""
+
+    u: float = 0.0
+    w: float = 0.0
+    events: List[Event] = field(default_factory=list)
+
+    @property
+    def command(self) -> Tuple[float, float]:
+        return self.u, self.w
+
+    def has(self, *kinds: str) -> bool:
+        return any(e.kind in kinds for e in self.events)
 
 
 class Mission:
     """Plan and follow for one robot.
 
     ``plan_to(goal, pose)`` plans (the result's status says whether the goal was accepted);
-    ``tick(pose, peers, dt)`` returns the (u, w) command at the control rate.
+    ``tick(pose, peers, dt)`` returns a :class:`Tick` at the control rate.
     """
 
     def __init__(self, robot: str, world: World, params: PlannerParams, priority: int = 0,
                  controller: Optional[ControllerParams] = None,
                  coordination: Optional[CoordinationParams] = None,
-                 replan_after: float = 3.0, retries: int = 0, log: Callable[[str], None] = lambda s: None):
+                 retries: int = 0, log: Callable[[str], None] = lambda s: None):
         self.robot = robot
         self.world = world
         self.params = params
         self.controller = controller or ControllerParams()
         self.coordinator = Coordinator(robot, priority, coordination)
-        self.replan_after = replan_after
+        self.detector = DeadlockDetector(self.coordinator.params)
         self.retries = int(retries)
         self.log = log
         self.checker = make_checker(world, params)   # built once, outside the measured planning time
@@ -50,21 +78,53 @@ class Mission:
         self.result: Optional[PlanResult] = None
         self.record: Optional[RunRecord] = None
         self.goal: Optional[np.ndarray] = None
-        self._blocked_time = 0.0
+        self.siding: Optional[np.ndarray] = None   # where the robot drives while giving way
+        self.returning = False                     # it reached this goal once (ranks below the others)
+        self.waiting_for: Optional[str] = None
         self._last_pose: Optional[np.ndarray] = None
         self._plans = 0
+        self._strikes: Dict[str, int] = {}
+        self._around: Dict[str, object] = {}        # parked robots this goal's replans plan around
+
+    @property
+    def done(self) -> bool:
+        """Parked or returning: ranks below every robot still on its way."""
+        return self.state != State.DRIVING or self.returning
+
+    @property
+    def rank(self):
+        return rank_of(self.coordinator.priority, self.done, self.robot)
 
     # -- planning ------------------------------------------------------------------------------------
-    def plan_to(self, goal: Sequence[float], pose: Sequence[float], extra_obstacles=(), run_id: str = "") -> PlanResult:
-        """Plan from ``pose`` to ``goal``; on success the robot starts driving, else it stays put."""
-        world = self.world.with_boxes(extra_obstacles) if extra_obstacles else self.world
-        checker = make_checker(world, self.params) if extra_obstacles else self.checker
+    def plan_to(self, goal: Sequence[float], pose: Sequence[float], run_id: str = "") -> PlanResult:
+        """Plan a new goal from ``pose``; on success the robot starts driving, else it stays put."""
+        result, attempts, params = self._solve(goal, pose, self.world, self.checker)
+        start = (float(pose[0]), float(pose[1]))
+        self.record = RunRecord(run_id=run_id, robot=self.robot, algorithm=params.algorithm,
+                                seed=result.seed, sigma=params.rrt.sigma if params.algorithm == "rrt" else None,
+                                iterations_budget=params.iterations, start_x=start[0], start_y=start[1],
+                                goal_x=float(goal[0]), goal_y=float(goal[1]))
+        rec = self.record
+        rec.status, rec.success, rec.reason = result.status.name, bool(result), result.reason
+        rec.iterations, rec.nodes, rec.path_length, rec.plan_time_s = (result.iterations, result.nodes,
+                                                                      result.length, result.time_s)
+        rec.attempts = attempts
+        self.result = result
+        self.siding, self.returning, self._strikes, self._around = None, False, {}, {}
+        if result:
+            self.goal = np.asarray(goal[:2], dtype=float)
+            self._drive(result.path, pose)
+        else:
+            self.state, self.follower, self.goal = State.IDLE, None, None
+        return result
+
+    def _solve(self, goal, pose, world, checker):
         params = self.params
         if params.seed is not None and self._plans:
             params = replace(params, seed=params.seed + self._plans)  # a replan draws new samples
         self._plans += 1
-        start = (float(pose[0]), float(pose[1]))
-        result = plan(world, start, (float(goal[0]), float(goal[1])), params, checker=checker)
+        start, goal = (float(pose[0]), float(pose[1])), (float(goal[0]), float(goal[1]))
+        result = plan(world, start, goal, params, checker=checker)
         attempts = 1
         while result.status == Status.NO_PATH and attempts <= self.retries and result.iterations > 0:
             # A sampling planner that ran out of luck (not a query with no path): the next seed.
@@ -72,34 +132,31 @@ class Mission:
                      f"{None if params.seed is None else params.seed + 1000 * attempts}")
             if params.seed is not None:
                 params = replace(params, seed=self.params.seed + 1000 * attempts)
-            result = plan(world, start, (float(goal[0]), float(goal[1])), params, checker=checker)
+            result = plan(world, start, goal, params, checker=checker)
             attempts += 1
-        replanning = self.record is not None and self.state == State.DRIVING and extra_obstacles
-        if not replanning:
-            self.record = RunRecord(run_id=run_id, robot=self.robot, algorithm=params.algorithm,
-                                    seed=result.seed, sigma=params.rrt.sigma if params.algorithm == "rrt" else None,
-                                    iterations_budget=params.iterations, start_x=start[0], start_y=start[1],
-                                    goal_x=float(goal[0]), goal_y=float(goal[1]))
-            self._fill_plan_columns(result)
-            self.record.attempts = attempts
-        else:
-            self.record.replans += 1
-        self.result = result
-        if result:
-            self.goal = np.asarray(goal[:2], dtype=float)
-            self.follower = PathFollower(result.path, self.controller)
-            self.state = State.DRIVING
-            self._blocked_time = 0.0
-            self._last_pose = np.asarray(pose, dtype=float)
-        elif not replanning:
-            self.state = State.IDLE
-            self.follower = None
-        return result
+        return result, attempts, params
 
-    def _fill_plan_columns(self, r: PlanResult) -> None:
-        rec = self.record
-        rec.status, rec.success, rec.reason = r.status.name, bool(r), r.reason
-        rec.iterations, rec.nodes, rec.path_length, rec.plan_time_s = r.iterations, r.nodes, r.length, r.time_s
+    def _drive(self, path, pose) -> None:
+        self.follower = PathFollower(path, self.controller)
+        self.state = State.DRIVING
+        self._last_pose = np.asarray(pose, dtype=float)
+        self.detector.reset(pose)
+
+    def _replan(self, pose, why: str = "") -> Optional[PlanResult]:
+        """Plan the current goal again from ``pose``, around the parked robots found blocking this
+        goal so far: the same run, one more replan."""
+        boxes = tuple(self._around.values())
+        world = self.world.with_boxes(boxes) if boxes else self.world
+        checker = make_checker(world, self.params) if boxes else self.checker
+        result, _, _ = self._solve(self.goal, pose, world, checker)
+        if not result:
+            self.log(f"{self.robot}: replanning {why} failed ({result.reason or result.status.value})")
+            return None
+        self.record.replans += 1
+        self.result = result
+        self.siding = None
+        self._drive(result.path, pose)
+        return result
 
     # -- driving -------------------------------------------------------------------------------------
     def remaining(self, pose: Sequence[float]) -> np.ndarray:
@@ -108,39 +165,106 @@ class Mission:
             return remaining_path(self.follower.path.points, pose)
         return np.asarray(pose[:2], dtype=float).reshape(1, 2)
 
-    def tick(self, pose: Sequence[float], peers: Dict[str, Peer], dt: float):
-        """(u, w) for this control step; drives the state machine and the run's driving columns."""
+    def tick(self, pose: Sequence[float], peers: Dict[str, Peer], dt: float) -> Tick:
+        """One control step: the command, and the events of the step (the state machine, the
+        coordination and the run's driving columns advance)."""
         pose = np.asarray(pose, dtype=float)
+        out = Tick()
+        if self.state in (State.ARRIVED, State.IDLE):
+            d = self.coordinator.decide(pose, self.remaining(pose), peers, done=True)
+            if d.give_way_to:
+                self._give_way(pose, peers, d.give_way_to, out)
+            return out
         if self.state != State.DRIVING or self.follower is None:
-            return 0.0, 0.0
+            return out
         rec = self.record
-        if self._last_pose is not None:
-            rec.driven_distance += float(np.hypot(*(pose[:2] - self._last_pose[:2])))
+        if rec is not None:
+            if self._last_pose is not None:
+                rec.driven_distance += float(np.hypot(*(pose[:2] - self._last_pose[:2])))
+            rec.drive_time_s += dt
         self._last_pose = pose
-        rec.drive_time_s += dt
-        scale = self.coordinator.speed_scale(pose, self.remaining(pose), peers)
-        if scale == 0.0 and self.coordinator.blocked_by_parked:
-            self._blocked_time += dt
-            if self._blocked_time >= self.replan_after:
-                self._replan_around_parked(pose, peers)
-                return 0.0, 0.0
-        else:
-            self._blocked_time = 0.0
-        cmd = self.follower.step(pose, dt, speed_scale=scale)
-        if cmd.done:
-            self.state = State.ARRIVED
-            rec.arrived = True
-            rec.goal_error = self.follower.goal_error(pose)
-            return 0.0, 0.0
+        d = self.coordinator.decide(pose, self.remaining(pose), peers, done=self.done, siding=self.siding)
+        if d.give_way_to and self._give_way(pose, peers, d.give_way_to, out):
+            return out
+        if d.waiting_for != self.waiting_for and d.waiting_for is not None:
+            out.events.append(Event("blocked", d.reason))
+        self.waiting_for = d.waiting_for
+        blocker = self.detector.update(pose, peers.get(d.waiting_for) if d.waiting_for else None, dt)
+        if blocker is not None:
+            self._resolve_deadlock(pose, peers, blocker, d.reason, out)
+            return out
+        cmd = self.follower.step(pose, dt, speed_scale=d.scale)
+        if not cmd.done:
+            if self.goal is not None:
+                rec.goal_error = float(np.hypot(*(pose[:2] - self.goal)))
+            out.u, out.w = cmd.u, cmd.w
+            return out
+        if self.siding is not None and self.goal is None:
+            self.siding, self.state = None, State.IDLE     # an idle robot moved out of the way: it stays
+            return out
+        if self.siding is not None:
+            self.log(f"{self.robot}: at the siding ({self.siding[0]:.2f}, {self.siding[1]:.2f}), planning to the goal")
+            if self._replan(pose, why="from the siding"):
+                out.events.append(Event("replanned", "from the siding to the goal"))
+            else:
+                self.log(f"{self.robot}: cannot plan from the siding to the goal: stopped there")
+                self.state, self.siding = (State.ARRIVED if self.returning else State.IDLE), None
+                if not self.returning:
+                    rec.reason = "no path from the siding to the goal"
+            return out
+        self.state = State.ARRIVED
+        self.returning = True
+        rec.arrived = True
         rec.goal_error = self.follower.goal_error(pose)
-        return cmd.u, cmd.w
+        out.events.append(Event("arrived", f"goal error {rec.goal_error:.3f} m"))
+        return out
 
-    def _replan_around_parked(self, pose, peers: Dict[str, Peer]) -> None:
-        boxes = parked_obstacles({k: p for k, p in peers.items() if p.parked and k != self.robot},
-                                 self.params.clearance, self.coordinator.params)
-        self.log(f"{self.robot}: blocked by parked {self.coordinator.blocked_by_parked} for "
-                 f"{self._blocked_time:.1f} s, replanning around it")
-        self._blocked_time = 0.0
-        r = self.plan_to(self.goal, pose, extra_obstacles=boxes)
-        if not r:
-            self.log(f"{self.robot}: no way around the parked robot ({r.reason}); waiting")
+    def _give_way(self, pose, peers: Dict[str, Peer], to: List[str], out: Tick, blocked: bool = False) -> bool:
+        """Drive to the nearest siding outside the band of every higher-ranked moving peer's path."""
+        p = self.coordinator.params
+        others = [q for q in peers.values() if q.name != self.robot]
+        higher = [q for q in others if q.rank < self.rank and not q.parked]
+        avoid = [q.remaining for q in higher] + [peers[n].remaining for n in to if n in peers]
+        points = [q.pose for q in others] + [q.remaining[-1] for q in others]
+        boxes = []
+        for q in others:   # plan around the robots near by, leaving this robot's own position outside
+            dist = float(np.hypot(q.pose[0] - pose[0], q.pose[1] - pose[1]))
+            half = min(p.safe_distance - self.params.clearance + 0.05, dist - self.params.clearance - 0.05)
+            if half > 0.02 and dist < p.siding_radius + p.safe_distance:
+                boxes.append(robot_box(q.name, q.pose, half))
+        world = self.world.with_boxes(boxes) if boxes else self.world
+        params = PlannerParams(algorithm="visibility", clearance=self.params.clearance)   # exact, deterministic
+        checker = make_checker(world, params)
+        for c in siding_candidates(checker, pose, avoid, points, p)[:SIDING_TRIES]:
+            r = plan(world, pose[:2], c, params, checker=checker)
+            if r:
+                if self.record is not None:
+                    self.record.replans += 1
+                was_done = self.done
+                self.siding = np.asarray(c, dtype=float)
+                self._drive(r.path, pose)
+                self.returning = was_done and self.record is not None and self.record.arrived
+                self.waiting_for = None
+                self.log(f"{self.robot}: giving way to {', '.join(to)}: to the siding ({c[0]:.2f}, {c[1]:.2f})")
+                out.events.append(Event("gave_way", f"to {', '.join(to)}, siding ({c[0]:.2f}, {c[1]:.2f})"))
+                return True
+        if self.siding is None or blocked:
+            self.log(f"{self.robot}: in the way of {', '.join(to)} and no siding within {p.siding_radius:.1f} m")
+        return False
+
+    def _resolve_deadlock(self, pose, peers: Dict[str, Peer], blocker: str, reason: str, out: Tick) -> None:
+        """Waiting without progress: replan around a parked blocker, give way to a higher-ranked one;
+        a lower-ranked one should give way itself, and after two periods this robot gives way anyway."""
+        out.events.append(Event("deadlock", f"no progress for {self.coordinator.params.deadlock_after:.0f} s: {reason}"))
+        self.log(f"{self.robot}: deadlock: no progress for {self.coordinator.params.deadlock_after:.1f} s ({reason})")
+        q = peers.get(blocker)
+        if q is None:
+            return
+        if q.parked:
+            self._around[q.name] = parked_obstacles({q.name: q}, self.params.clearance, self.coordinator.params)[0]
+            if self._replan(pose, why=f"around the parked {q.name}"):
+                out.events.append(Event("replanned", f"around the parked {q.name}"))
+            return
+        strikes = self._strikes[blocker] = self._strikes.get(blocker, 0) + 1
+        if q.rank < self.rank or strikes >= 2:
+            self._give_way(pose, peers, [blocker], out, blocked=True)

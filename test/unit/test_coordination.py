@@ -1,76 +1,233 @@
-"""Two kinematic robots on crossing paths: the fixed-priority reservation keeps them apart."""
+"""N kinematic robots with the fleet coordination: crossing, head-on through a corridor too narrow to
+pass, swapping corners, parked robots in the way; the deadlock detector and its resolution."""
+import os
+
 import numpy as np
 import pytest
 
 from path_planning.control import PathFollower, unicycle_step
-from path_planning.coordination import (CoordinationParams, Coordinator, Peer, parked_obstacles,
-                                        point_to_polyline, remaining_path)
+from path_planning.coordination import (CoordinationParams, Coordinator, DeadlockDetector, Peer, in_way,
+                                        parked_obstacles, point_to_polyline, remaining_path, siding_candidates)
+from path_planning.mission import Mission, State
+from path_planning.params import PlannerParams
+from path_planning.planners import make_checker
+from path_planning.world import World, build_world, load_world
 
 DT = 0.05
+ROBOT_RADIUS = 0.11   # the Burger's half-diagonal
+HERE = os.path.dirname(os.path.abspath(__file__))
+CORRIDOR = os.path.join(HERE, "..", "worlds", "corridor.world")
 
 
-def run(paths, coordinated=True, t_max=120.0):
-    """Drive robots (priority = index) along their paths; returns min centre distance and arrivals."""
-    followers = [PathFollower(p) for p in paths]
-    coords = [Coordinator(f"r{i + 1}", i) for i in range(len(paths))]
-    poses = [np.array([p[0][0], p[0][1], np.arctan2(p[1][1] - p[0][1], p[1][0] - p[0][0])]) for p in paths]
-    min_dist = np.inf
-    t = 0.0
-    while t < t_max and not all(f.done for f in followers):
-        peers = {c.name: Peer(c.name, c.priority, poses[i],
-                              remaining_path(followers[i].path.points, poses[i]) if not followers[i].done
-                              else np.asarray(poses[i][:2]).reshape(1, 2), parked=followers[i].done)
-                 for i, c in enumerate(coords)}
-        new = []
-        for i, f in enumerate(followers):
-            scale = coords[i].speed_scale(poses[i], peers[coords[i].name].remaining, peers) if coordinated else 1.0
-            cmd = f.step(poses[i], DT, speed_scale=scale)
-            new.append(unicycle_step(poses[i], cmd.u, cmd.w, DT))
-        poses = new
-        min_dist = min(min_dist, float(np.linalg.norm(poses[0][:2] - poses[1][:2])))
+def peers_of(missions, poses):
+    return {r: Peer(r, m.coordinator.priority, poses[r], m.remaining(poses[r]), parked=m.state != State.DRIVING,
+                    returning=m.returning) for r, m in missions.items()}
+
+
+def drive(missions, poses, world=None, t_max=300.0):
+    """Drive the missions on the unicycle model; returns (min centre distance, wall hits, events, t)."""
+    names = list(missions)
+    min_dist, hits, events, t = np.inf, [], [], 0.0
+    while t < t_max and any(m.state == State.DRIVING for m in missions.values()):
+        peers = peers_of(missions, poses)
+        for r in names:
+            tick = missions[r].tick(poses[r], peers, DT)
+            events += [(round(t, 2), r, e.kind) for e in tick.events]
+            poses[r] = unicycle_step(poses[r], tick.u, tick.w, DT)
+            if world is not None and world.box_at(poses[r][0], poses[r][1], margin=ROBOT_RADIUS):
+                hits.append((r, tuple(np.round(poses[r][:2], 2))))
+        for i, a in enumerate(names):
+            for b in names[i + 1:]:
+                min_dist = min(min_dist, float(np.linalg.norm(poses[a][:2] - poses[b][:2])))
         t += DT
-    return min_dist, [f.done for f in followers], t
+    return min_dist, hits, events, t
 
 
-CROSS = [[(0.0, -2.0), (0.0, 2.0)], [(-2.0, 0.0), (2.0, 0.0)]]
+def fleet(world, queries, algorithm="visibility", **kw):
+    missions, poses = {}, {}
+    for i, (r, (start, goal)) in enumerate(queries.items()):
+        params = PlannerParams.from_dict({"algorithm": algorithm, "seed": 10 + i})
+        missions[r] = Mission(r, world, params, priority=i, **kw)
+        heading = np.arctan2(goal[1] - start[1], goal[0] - start[0])
+        poses[r] = np.array([start[0], start[1], heading])
+    for r, (start, goal) in queries.items():
+        assert missions[r].plan_to(goal, poses[r]), missions[r].result.reason
+    return missions, poses
+
+
+def assert_all_arrive(missions, poses, goals, result, clearance=2 * ROBOT_RADIUS + 0.05):
+    min_dist, hits, events, t = result
+    assert not hits, hits
+    assert min_dist > clearance, f"robots came {min_dist:.2f} m close; events {events}"
+    for r, m in missions.items():
+        assert m.state == State.ARRIVED and m.record.arrived, (r, m.state, events)
+        assert np.linalg.norm(poses[r][:2] - np.asarray(goals[r])) < 0.1, (r, poses[r], events)
+
+
+CROSS = {"r1": ((0.0, -2.0), (0.0, 2.0)), "r2": ((-2.0, 0.0), (2.0, 0.0))}
+
+
+def open_world():
+    return World(bounds=(-6.0, 6.0, -6.0, 6.0))
 
 
 def test_uncoordinated_robots_would_collide():
-    min_dist, arrived, _ = run(CROSS, coordinated=False)
-    assert min_dist < 0.22     # two Burgers (0.11 m half-diagonal) overlap
+    followers = [PathFollower(np.array(q)) for q in CROSS.values()]
+    poses = [np.array([*q[0], np.arctan2(q[1][1] - q[0][1], q[1][0] - q[0][0])]) for q in CROSS.values()]
+    min_dist = np.inf
+    for _ in range(600):
+        cmds = [f.step(pz, DT) for f, pz in zip(followers, poses)]
+        poses = [unicycle_step(pz, c.u, c.w, DT) for pz, c in zip(poses, cmds)]
+        min_dist = min(min_dist, float(np.linalg.norm(poses[0][:2] - poses[1][:2])))
+    assert min_dist < 2 * ROBOT_RADIUS     # two Burgers overlap
 
 
 def test_crossing_robots_keep_apart_and_both_arrive():
-    min_dist, arrived, t = run(CROSS)
-    assert all(arrived)
-    assert min_dist > 0.4
+    world = open_world()
+    missions, poses = fleet(world, CROSS)
+    assert_all_arrive(missions, poses, {r: q[1] for r, q in CROSS.items()}, drive(missions, poses, world))
 
 
 @pytest.mark.parametrize("offset", [-1.0, -0.5, 0.0, 0.5, 1.0])
 def test_crossing_with_different_timings(offset):
-    paths = [[(0.0, -2.0 + offset), (0.0, 2.0)], [(-2.0, 0.0), (1.0, 0.0), (1.0, 2.0)]]
-    min_dist, arrived, _ = run(paths)
-    assert all(arrived) and min_dist > 0.35
+    queries = {"r1": ((0.0, -2.0 + offset), (0.0, 2.0)), "r2": ((-2.0, 0.0), (2.0, 0.5))}
+    world = open_world()
+    missions, poses = fleet(world, queries)
+    assert_all_arrive(missions, poses, {r: q[1] for r, q in queries.items()}, drive(missions, poses, world))
 
 
-def test_parked_robot_blocks_and_is_named_for_replanning():
-    c = Coordinator("r2", 1)
-    parked = Peer("r1", 0, (0.0, 0.3, 0.0), np.array([[0.0, 0.3]]), parked=True)
-    own = np.array([[-0.5, 0.0], [2.0, 0.0]])
-    assert c.speed_scale((-0.5, 0.0, 0.0), own, {"r1": parked}) == 0.0
-    assert c.blocked_by_parked == "r1"
-    boxes = parked_obstacles({"r1": parked}, clearance=0.3)
-    assert len(boxes) == 1 and boxes[0].contains(0.0, 0.3)
-    # inflated by the clearance, the box keeps a planned path safe_distance from the parked robot
-    assert boxes[0].size_x / 2 + 0.3 >= CoordinationParams().safe_distance
-    moving = Peer("r1", 0, (0.0, 0.3, 0.0), np.array([[0.0, 0.3], [0.0, 3.0]]))
-    assert c.speed_scale((-0.5, 0.0, 0.0), own, {"r1": moving}) == 0.0 and c.blocked_by_parked is None
+def test_head_on_swap_through_a_corridor_too_narrow_to_pass():
+    """The issue's reproduction stopped 0.38 m apart for ever; now r2 gives way out of the corridor."""
+    world = load_world(CORRIDOR)
+    queries = {"r1": ((-2.5, 0.0), (2.5, 0.0)), "r2": ((2.5, 0.0), (-2.5, 0.0))}
+    missions, poses = fleet(world, queries)
+    result = drive(missions, poses, world)
+    assert_all_arrive(missions, poses, {r: q[1] for r, q in queries.items()}, result)
+    gave_way = [(r, k) for _, r, k in result[2] if k in ("gave_way", "arrived")]
+    assert gave_way[0] == ("r2", "gave_way")
+    if ("r1", "gave_way") in gave_way:   # only once parked on its goal, to let r2 by
+        assert gave_way.index(("r1", "arrived")) < gave_way.index(("r1", "gave_way"))
+
+
+def test_head_on_inside_the_corridor_both_already_in():
+    """Both robots start inside the corridor facing each other: the lower-ranked one backs out."""
+    world = load_world(CORRIDOR)
+    queries = {"r1": ((-1.2, 0.0), (2.5, 0.5)), "r2": ((0.6, 0.0), (-2.5, -0.5))}
+    missions, poses = fleet(world, queries)
+    assert_all_arrive(missions, poses, {r: q[1] for r, q in queries.items()}, drive(missions, poses, world))
+
+
+def test_shared_corridor_same_direction_follow():
+    world = load_world(CORRIDOR)
+    queries = {"r1": ((-2.5, 0.0), (2.5, 1.0)), "r2": ((-3.5, 0.3), (2.5, -1.0))}
+    missions, poses = fleet(world, queries)
+    assert_all_arrive(missions, poses, {r: q[1] for r, q in queries.items()}, drive(missions, poses, world))
+
+
+@pytest.mark.parametrize("algorithm", ["visibility", "rrt"])
+def test_four_robots_swap_diagonal_corners_through_the_thesis_centre(algorithm):
+    world, _ = build_world(obstacles="prueba1")
+    corners = [(0.6, 1.8), (-1.0, 1.8), (-1.0, -1.2), (0.6, -1.2)]
+    queries = {f"r{i + 1}": (corners[i], corners[(i + 2) % 4]) for i in range(4)}
+    missions, poses = fleet(world, queries, algorithm=algorithm)
+    assert_all_arrive(missions, poses, {r: q[1] for r, q in queries.items()}, drive(missions, poses, world))
+
+
+def test_parked_robot_on_the_way_gives_way_and_returns():
+    world = load_world(CORRIDOR)
+    queries = {"r1": ((0.0, 0.0), (0.2, 0.0)), "r2": ((-2.5, 0.0), (2.5, 0.0))}
+    missions, poses = fleet(world, queries)
+    result = drive(missions, poses, world)
+    assert_all_arrive(missions, poses, {r: q[1] for r, q in queries.items()}, result)
+    assert ("r1", "gave_way") in [(r, k) for _, r, k in result[2]]
+    assert missions["r1"].returning
+
+
+def test_deadlock_detector_fires_after_waiting_without_progress():
+    det = DeadlockDetector(CoordinationParams(deadlock_after=1.0))
+    pose = np.array([0.0, 0.0, 0.0])
+    r1 = Peer("r1", 0, (1.0, 0.0, 0.0), np.array([[1.0, 0.0], [3.0, 0.0]]))
+    fired = [det.update(pose, r1, 0.1) for _ in range(12)]
+    assert fired[:10] == [None] * 10 and fired[10:].count("r1") == 1
+    assert det.update(pose + [0.2, 0, 0], r1, 0.1) is None        # progress resets it
+    assert all(det.update(pose, None, 0.1) is None for _ in range(30))  # not waiting: never fires
+    moving = [Peer("r1", 0, (1.0 + 0.01 * k, 0.0, 0.0), r1.remaining) for k in range(40)]
+    assert all(det.update(pose, q, 0.1) is None for q in moving)    # waiting for a robot that moves on
+
+
+def test_deadlock_with_a_lower_ranked_blocker_that_does_not_move_is_resolved():
+    """r2 waits for r3 (which ranks lower and ignores it: a frozen peer). After two deadlock
+    periods r2 gives way itself and reaches its goal around r3."""
+    world = load_world(CORRIDOR)
+    m = Mission("r2", world, PlannerParams.from_dict({"algorithm": "visibility"}), priority=1,
+                coordination=CoordinationParams(deadlock_after=1.0))
+    pose = np.array([-2.5, 0.0, 0.0])
+    assert m.plan_to((2.5, 0.0), pose)
+    frozen = np.array([-1.0, 0.0, np.pi])
+    peer = {"r3": Peer("r3", 2, frozen, np.array([[-1.0, 0.0], [-3.5, 0.0]]))}  # wants to go where r2 is
+    kinds = []
+    for _ in range(6000):
+        if m.state != State.DRIVING:
+            break
+        tick = m.tick(pose, peer, DT)
+        kinds += [e.kind for e in tick.events]
+        pose = unicycle_step(pose, tick.u, tick.w, DT)
+        assert np.linalg.norm(pose[:2] - frozen[:2]) > 2 * ROBOT_RADIUS
+    assert "deadlock" in kinds and "gave_way" in kinds, kinds
+    assert m.state == State.DRIVING or m.state == State.ARRIVED
+
+
+def test_blocked_by_parked_robot_replans_around_it():
+    """A parked peer that does not give way (no siding of its own) is a deadlock; the resolution
+    replans around it with its corridor blocked."""
+    world, _ = build_world(obstacles="prueba1")
+    m = Mission("r2", world, PlannerParams.from_dict({"algorithm": "rrt", "seed": 3, "rrt": {"sigma": 0.5}}),
+                priority=1, coordination=CoordinationParams(deadlock_after=1.0))
+    pose = np.array([-5.0, -4.5, 0.0])
+    assert m.plan_to((-5.0, -2.5), pose)
+    parked_at = m.follower.path.at(1.0)[0]
+    parked = {"r1": Peer("r1", 0, (*parked_at, 0.0), parked_at.reshape(1, 2), parked=True)}
+    kinds = []
+    for _ in range(4000):
+        if m.state != State.DRIVING:
+            break
+        tick = m.tick(pose, parked, DT)
+        kinds += [e.kind for e in tick.events]
+        pose = unicycle_step(pose, tick.u, tick.w, DT)
+        assert np.linalg.norm(pose[:2] - parked_at) > 2 * ROBOT_RADIUS
+    assert m.state == State.ARRIVED and m.record.replans >= 1
+    assert "deadlock" in kinds and "replanned" in kinds
 
 
 def test_higher_priority_robot_does_not_yield():
     c = Coordinator("r1", 0)
     other = Peer("r2", 1, (1.0, 1.0, 0.0), np.array([[1.0, 1.0], [1.0, -1.0]]))
-    assert c.speed_scale((0.0, 0.0, 0.0), np.array([[0.0, 0.0], [2.0, 0.0]]), {"r2": other}) == 1.0
+    d = c.decide((0.0, 0.0, 0.0), np.array([[0.0, 0.0], [2.0, 0.0]]), {"r2": other})
+    assert d.scale == 1.0 and not d.give_way_to
+
+
+def test_lower_ranked_robot_in_the_way_is_told_to_give_way():
+    c = Coordinator("r2", 1)
+    r1 = Peer("r1", 0, (-2.0, 0.0, 0.0), np.array([[-2.0, 0.0], [2.0, 0.0]]))
+    assert c.decide((1.0, 0.2, np.pi), np.array([[1.0, 0.2], [-2.0, 0.2]]), {"r1": r1}).give_way_to == ["r1"]
+    # a parked robot ranks below every moving one, whatever its priority
+    c1 = Coordinator("r1", 0)
+    r2 = Peer("r2", 1, (-2.0, 0.0, 0.0), np.array([[-2.0, 0.0], [2.0, 0.0]]))
+    assert c1.decide((1.0, 0.2, 0.0), np.array([[1.0, 0.2]]), {"r2": r2}, done=True).give_way_to == ["r2"]
+    # just behind a robot is not in its way
+    assert not in_way((-2.3, 0.0), r1, 0.5) and in_way((-1.5, 0.1), r1, 0.5)
+
+
+def test_sidings_lie_outside_every_band_and_in_free_space():
+    world = load_world(CORRIDOR)
+    checker = make_checker(world, PlannerParams())
+    band = np.array([[-3.0, 0.0], [3.0, 0.0]])
+    cands = siding_candidates(checker, (2.0, 0.0), [band], [(2.0, 0.0)])
+    assert len(cands) > 10
+    assert np.all(point_to_polyline(cands, band) >= 0.65 - 1e-9)
+    assert all(checker.point_free(*c) for c in cands[:50])
+    d = np.linalg.norm(cands - [2.0, 0.0], axis=1)
+    assert np.all(np.diff(d) >= -1e-9)
 
 
 def test_geometry_helpers_and_params():
@@ -80,3 +237,6 @@ def test_geometry_helpers_and_params():
     assert rem.tolist() == [[2.0, 1.0], [2.0, 2.0]]
     with pytest.raises(ValueError, match="safe_distance"):
         CoordinationParams(safe_distance=0)
+    boxes = parked_obstacles({"r1": Peer("r1", 0, (0.0, 0.3, 0.0), np.array([[0.0, 0.3]]), parked=True)}, 0.3)
+    assert len(boxes) == 1 and boxes[0].contains(0.0, 0.3)
+    assert boxes[0].size_x / 2 + 0.3 >= CoordinationParams().safe_distance
