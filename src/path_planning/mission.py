@@ -158,6 +158,11 @@ class Mission:
         self._drive(result.path, pose)
         return result
 
+    def cancel(self) -> None:
+        """Drop the goal: the robot stops (``tick`` returns zero) until the next ``plan_to``."""
+        self.state = State.IDLE
+        self.follower = None
+
     # -- driving -------------------------------------------------------------------------------------
     def remaining(self, pose: Sequence[float]) -> np.ndarray:
         """What this robot announces to the others: its remaining path, or its position when parked."""
