@@ -14,6 +14,7 @@ catkin_add_env_hooks(50.${PROJECT_NAME}_venv SHELLS sh DIRECTORY ${CMAKE_CURRENT
 # Every executable in scripts/ (test/unit/test_package.py checks that none is missing).
 catkin_install_python(PROGRAMS
   scripts/explorer
+  scripts/fleet
   scripts/map_saver
   scripts/map_server
   scripts/mapper
@@ -39,6 +40,9 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/bad_params.test)
   add_rostest(test/bag_record.test)
   add_rostest(test/crossing.test)
+  add_rostest(test/fleet_corners.test)
+  add_rostest(test/fleet_corridor.test)
+  add_rostest(test/fleet_three.test)
   add_rostest(test/goal_topic.test)
   add_rostest(test/mapping.test)
   add_rostest(test/move_base.test)

@@ -12,6 +12,8 @@ CASES = [
     (["_algorithm:=dijkstra"], ["algorithm='dijkstra'", "rrt, prm"]),
     (["_obstacles:=nope"], ["unknown obstacle set 'nope'", "prueba3"]),
     (["_goal:=[1, x]"], ["~goal=", "two numbers"]),
+    (["_sigam:=0.5"], ["unknown parameter ~sigam", "did you mean ~sigma?"]),          # a misspelt launch arg
+    (["_planner:={rrt: {sigam: 0.5}}"], ["unknown parameter 'rrt.sigam'", "did you mean 'rrt.sigma'?"]),  # fleet file
 ]
 
 

@@ -160,8 +160,7 @@ class Mission:
 
     def cancel(self) -> None:
         """Drop the goal: the robot stops (``tick`` returns zero) until the next ``plan_to``."""
-        self.state = State.IDLE
-        self.follower = None
+        self.state, self.follower, self.goal, self.siding = State.IDLE, None, None, None
 
     # -- driving -------------------------------------------------------------------------------------
     def remaining(self, pose: Sequence[float]) -> np.ndarray:

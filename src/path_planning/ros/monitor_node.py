@@ -17,7 +17,9 @@ from std_msgs.msg import String
 
 class MonitorNode:
     def __init__(self):
-        self.robots = list(rospy.get_param("~robots", ["r1", "r2"]))
+        self.robots = list(rospy.get_param("~robots", None) or rospy.get_param("/fleet/robots", None) or [])
+        if not self.robots:
+            raise ValueError("monitor: neither ~robots nor /fleet/robots names the robots to wait for")
         self.output = rospy.get_param("~output")
         self.meta = dict(rospy.get_param("~meta", {}) or {})
         self.sim_timeout = float(rospy.get_param("~sim_timeout", 600.0))
@@ -62,4 +64,9 @@ def main():
     if not rospy.has_param("~output"):
         rospy.logfatal("monitor: ~output (the JSON file to write) is required")
         sys.exit(2)
-    sys.exit(MonitorNode().run())
+    try:
+        node = MonitorNode()
+    except ValueError as exc:
+        rospy.logfatal(str(exc))
+        sys.exit(2)
+    sys.exit(node.run())

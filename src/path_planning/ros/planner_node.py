@@ -13,13 +13,14 @@ position), ``planner/result`` (std_msgs/String holding JSON, latched), ``cmd_vel
 """
 from __future__ import annotations
 
+import difflib
 import json
 import math
 import os
 import sys
 import threading
 import time
-from typing import Dict, List, Optional
+from typing import List, Optional
 
 import numpy as np
 import rospy
@@ -31,17 +32,21 @@ from std_msgs.msg import String
 from visualization_msgs.msg import MarkerArray
 
 from path_planning.control import ControllerParams
-from path_planning.coordination import CoordinationParams, Peer
+from path_planning.coordination import CoordinationParams
 from path_planning.metrics import append_csv
 from path_planning.mission import Mission, State
 from path_planning.params import ParamError, PlannerParams, load_params
 from path_planning.planners.result import PlanResult
 from path_planning.ros import markers as mk
+from path_planning.ros.fleet_peers import FleetPeers, fleet_robots
 from path_planning.ros.move_base_server import MoveBaseServer
 from path_planning.world import WorldError, build_world, package_root
 
 PLANNER_KEYS = ("algorithm", "iterations", "sigma", "seed", "clearance", "extraction", "smooth",
                 "neighbours", "region", "goal_bias", "goal_radius", "sample_clearance")
+# Every private parameter the node (and its move_base server) reads: any other key is a typo.
+NODE_KEYS = ("robot", "frame_id", "robots", "priority", "obstacles", "visualize_growth", "run_id", "results_dir",
+             "contacts_topic", "world", "controller", "retries", "goal", "params_file", "planner", "goal_timeout")
 
 
 class ConfigError(ValueError):
@@ -57,9 +62,9 @@ class PlannerNode:
         ns = rospy.get_namespace().strip("/")
         self.robot = rospy.get_param("~robot", ns or "r1")
         self.frame = rospy.get_param("~frame_id", "map")
-        self.robots: List[str] = list(rospy.get_param("~robots", ["r1", "r2"]))
-        if self.robot not in self.robots:
-            self.robots.append(self.robot)
+        self._check_keys()
+        self.robots: List[str] = fleet_robots(self.robot)
+        self.priority = int(rospy.get_param("~priority", self.robots.index(self.robot)))
         self.obstacles = str(rospy.get_param("~obstacles", "prueba1"))
         self.visualize_growth = bool(rospy.get_param("~visualize_growth", False))
         self.run_id = str(rospy.get_param("~run_id", "") or time.strftime("%Y%m%d-%H%M%S"))
@@ -77,7 +82,7 @@ class PlannerNode:
             controller = ControllerParams.from_dict(ctrl) if ctrl else ControllerParams()
         except ValueError as exc:
             raise ConfigError(f"~controller: {exc}") from None
-        self.mission = Mission(self.robot, world, self.params, priority=self.robots.index(self.robot),
+        self.mission = Mission(self.robot, world, self.params, priority=self.priority,
                                controller=controller, coordination=CoordinationParams(),
                                retries=int(rospy.get_param("~retries", 2)),
                                log=lambda s: rospy.loginfo(s))
@@ -96,28 +101,35 @@ class PlannerNode:
         self.pub_reserved = rospy.Publisher("planner/reserved", Path, queue_size=1, latch=True)
         self.pub_result = rospy.Publisher("planner/result", String, queue_size=1, latch=True)
         self.pub_cmd = rospy.Publisher("cmd_vel", Twist, queue_size=1)
-        self.peer_paths: Dict[str, np.ndarray] = {}
         self.contacts_at_start = None
         self.contacts = 0
         self._goal_lock = threading.Lock()
+        self._growth, self._next_frame = None, 0.0
         self._pending_goal = None
-        for other in self.robots:
-            if other != self.robot:
-                rospy.Subscriber(f"/{other}/planner/reserved", Path, self._on_peer_path, callback_args=other,
-                                 queue_size=1)
+        self.fleet = FleetPeers(self.robot, self.robots, self.priority, self.pose_of)
         rospy.Subscriber("move_base_simple/goal", PoseStamped, self._on_goal, queue_size=1)
         rospy.Subscriber(self.contacts_topic, DiagnosticArray, self._on_contacts, queue_size=10)
         self._publish_world()
         self.move_base = MoveBaseServer(self)
         rospy.loginfo("%s %s: world %s + obstacles '%s' (%d boxes), priority %d of %s", self.robot,
                       self.params.algorithm, os.path.basename(world.source), self.obstacles, len(world.boxes),
-                      self.robots.index(self.robot), self.robots)
+                      self.priority, self.robots)
 
     # -- parameters --------------------------------------------------------------------------------------
+    def _check_keys(self):
+        for key in rospy.get_param("~", {}):
+            if key not in NODE_KEYS + PLANNER_KEYS:
+                near = difflib.get_close_matches(key, NODE_KEYS + PLANNER_KEYS, n=1)
+                raise ConfigError(f"unknown parameter ~{key}" + (f"; did you mean ~{near[0]}?" if near else
+                                                                 f"; known: {', '.join(NODE_KEYS + PLANNER_KEYS)}"))
+
     def _planner_params(self) -> PlannerParams:
+        """``~params_file`` (default params/planner.yaml), then the ``~planner`` dict (the fleet
+        file's), then the flat launch-arg overrides; every unknown key is an error."""
         path = rospy.get_param("~params_file", "") or None
         try:
             base = load_params(path)
+            base = PlannerParams.from_dict(rospy.get_param("~planner", None) or {}, base=base)
             overrides = {k: rospy.get_param("~" + k) for k in PLANNER_KEYS if rospy.has_param("~" + k)}
             if overrides.get("seed") in ("", "none", "None"):
                 overrides["seed"] = None
@@ -143,10 +155,6 @@ class PlannerNode:
             return
         with self._goal_lock:
             self._pending_goal = np.array([msg.pose.position.x, msg.pose.position.y])
-
-    def _on_peer_path(self, msg: Path, name: str):
-        pts = np.array([[p.pose.position.x, p.pose.position.y] for p in msg.poses]).reshape(-1, 2)
-        self.peer_paths[name] = pts
 
     def _on_contacts(self, msg: DiagnosticArray):
         for st in msg.status:
@@ -186,13 +194,15 @@ class PlannerNode:
         self.pub_markers.publish(arr)
 
     def _publish_plan(self, start, goal, result: PlanResult):
-        if self.visualize_growth and len(result.tree_nodes):
-            self._animate_growth(start, goal, result)
         ms = mk.endpoint_markers(self.robot, start, goal, self.frame)
         ms += mk.tree_markers(self.robot, result.tree_nodes, result.tree_edges, self.frame)
         if result:
             ms.append(mk.path_marker(self.robot, result.path, self.frame))
-        self._publish_world(ms)
+        if self.visualize_growth and len(result.tree_nodes):
+            self._growth, self._next_frame = self._growth_frames(start, goal, result, ms), 0.0
+            self._step_growth(rospy.get_time())
+        else:
+            self._publish_world(ms)
         self.pub_plan.publish(self._path_msg(result.path if result else []))
 
     def _path_msg(self, points) -> Path:
@@ -207,19 +217,27 @@ class PlannerNode:
             path.poses.append(ps)
         return path
 
-    def _animate_growth(self, start, goal, result: PlanResult, frames: int = 20, hz: float = 10.0):
-        """Replay the tree/roadmap growing, at most ``hz`` frames a second (after planning: the
+    def _growth_frames(self, start, goal, result: PlanResult, final, frames: int = 20):
+        """The tree/roadmap growing in ``frames`` steps, then ``final`` (replayed after planning: the
         measured planning time is untouched)."""
         nodes, edges = result.tree_nodes, np.asarray(result.tree_edges, dtype=int).reshape(-1, 2)
-        n = len(nodes)
-        for k in np.unique(np.linspace(1, n, num=min(frames, n)).astype(int)):
-            if rospy.is_shutdown():
-                return
+        for k in np.unique(np.linspace(1, len(nodes), num=min(frames, len(nodes))).astype(int)):
             keep = edges[(edges < k).all(axis=1)] if len(edges) else edges
-            ms = mk.endpoint_markers(self.robot, start, goal, self.frame)
-            ms += mk.tree_markers(self.robot, nodes[:k], keep, self.frame)
-            self._publish_world(ms)
-            time.sleep(1.0 / hz)
+            yield mk.endpoint_markers(self.robot, start, goal, self.frame) + \
+                mk.tree_markers(self.robot, nodes[:k], keep, self.frame)
+        yield final
+
+    def _step_growth(self, now: float, period: float = 0.1) -> None:
+        """The next growth frame, at most one every ``period`` s of sim time (from the control loop,
+        so the robot drives while its tree is drawn, and every rtf shows the same frames)."""
+        if self._growth is None or now < self._next_frame:
+            return
+        ms = next(self._growth, None)
+        if ms is None:
+            self._growth = None
+            return
+        self._publish_world(ms)
+        self._next_frame = now + period
 
     def _publish_reserved(self, pose):
         self.pub_reserved.publish(self._path_msg(self.mission.remaining(pose)))
@@ -239,6 +257,21 @@ class PlannerNode:
                 append_csv(self.csv_path, [rec])
             except OSError as exc:
                 rospy.logwarn("%s: cannot append to %s: %s", self.robot, self.csv_path, exc)
+
+    def _on_events(self, tick, pose) -> None:
+        """Log what the step did; a new path (replanned, or to a siding) goes to ``plan`` and rviz."""
+        for e in tick.events:
+            log = rospy.logwarn if e.kind == "deadlock" else rospy.loginfo
+            log("%s: %s %s", self.robot, e.kind.replace("_", " "), e.detail)
+        if tick.has("replanned", "gave_way") and self.mission.follower is not None:
+            path = self.mission.follower.path.points
+            ms = mk.endpoint_markers(self.robot, pose[:2], path[-1], self.frame)
+            if self.mission.result is not None:   # the last plan's tree, under a siding's path too
+                ms += mk.tree_markers(self.robot, self.mission.result.tree_nodes, self.mission.result.tree_edges, self.frame)
+            ms.append(mk.path_marker(self.robot, path, self.frame))
+            self._growth = None
+            self._publish_world(ms)
+            self.pub_plan.publish(self._path_msg(path))
 
     # -- main loop -----------------------------------------------------------------------------------------
     def start_goal(self, goal, pose) -> PlanResult:
@@ -263,10 +296,11 @@ class PlannerNode:
         if self.goal_param is not None:
             self.start_goal(self.goal_param, pose)
         rate = rospy.Rate(self.rate_hz)
-        dt = 1.0 / self.rate_hz
-        last_reserved = 0.0
+        last_reserved = last_tick = rospy.get_time()
         was_driving = False
         while not rospy.is_shutdown():
+            now = rospy.get_time()   # sim time: the step is what the simulator advanced, at any rtf
+            dt, last_tick = min(max(now - last_tick, 0.0), 5.0 / self.rate_hz), now
             pose = self.pose_of(self.robot)
             if pose is None:
                 rate.sleep()
@@ -277,33 +311,24 @@ class PlannerNode:
                 self.move_base.replaced()
                 self.start_goal(goal, pose)
             self.move_base.tick(pose)
-            peers = {}
-            for other in self.robots:
-                if other == self.robot:
-                    continue
-                opose = self.pose_of(other)
-                if opose is None:
-                    continue
-                rem = self.peer_paths.get(other, opose[:2].reshape(1, 2))
-                peers[other] = Peer(other, self.robots.index(other), opose, rem, parked=len(rem) <= 1)
-            u, w = self.mission.tick(pose, peers, dt)
+            tick = self.mission.tick(pose, self.fleet.peers(), dt)
             driving = self.mission.state == State.DRIVING
             if driving or was_driving:
                 cmd = Twist()
-                cmd.linear.x, cmd.angular.z = u, w
+                cmd.linear.x, cmd.angular.z = tick.command
                 self.pub_cmd.publish(cmd)
-            if was_driving and self.mission.state == State.ARRIVED:
+            self._on_events(tick, pose)
+            if tick.has("arrived"):
                 rec = self.mission.record
                 rospy.loginfo("%s: arrived at (%.2f, %.2f), goal error %.3f m, drove %.2f m in %.1f s (sim), "
                               "%d contacts", self.robot, pose[0], pose[1], rec.goal_error, rec.driven_distance,
                               rec.drive_time_s, self.contacts)
                 self._publish_result(final=True)
-            if was_driving and not driving:
-                self._publish_reserved(pose)
-            now = time.time()
-            if driving and now - last_reserved > 0.2:
+            if (was_driving and not driving) or tick.events or (driving and now - last_reserved >= 0.2):
                 self._publish_reserved(pose)
                 last_reserved = now
+            self.fleet.publish_status(self.mission)
+            self._step_growth(now)
             was_driving = driving
             rate.sleep()
 

@@ -1,0 +1,84 @@
+"""What a planner node knows of the rest of the fleet, over topics only (robots may run on other hosts).
+
+Every robot's planner publishes ``/rX/planner/reserved`` (nav_msgs/Path: its remaining path, or its
+position when parked) and ``/rX/planner/status`` (std_msgs/String, latched JSON: ``priority``,
+``parked``, ``returning``, ``waiting_for``); the poses come from tf. The fleet's robots are the
+node's ``~robots`` or, when not given, the ``/fleet/robots`` parameter that the fleet launch sets, so
+a planner started by a second roslaunch on another host finds its peers through the master.
+"""
+from __future__ import annotations
+
+import json
+from typing import Callable, Dict, List, Optional
+
+import numpy as np
+import rospy
+from nav_msgs.msg import Path
+from std_msgs.msg import String
+
+from path_planning.coordination import Peer
+
+
+def fleet_robots(robot: str) -> List[str]:
+    """The fleet's robot names in priority order: ``~robots``, else ``/fleet/robots``, else only this one."""
+    robots = rospy.get_param("~robots", None)
+    if robots in (None, "", []):
+        robots = rospy.get_param("/fleet/robots", None)
+    if robots in (None, "", []):
+        rospy.logwarn("%s: neither ~robots nor /fleet/robots is set: no peers to coordinate with", robot)
+        robots = [robot]
+    if isinstance(robots, str):
+        robots = [r for r in robots.replace(",", " ").split() if r]
+    robots = [str(r) for r in robots]
+    if robot not in robots:
+        robots.append(robot)
+    return robots
+
+
+class FleetPeers:
+    """Subscribes to every peer's reserved path and status; publishes this robot's status."""
+
+    def __init__(self, robot: str, robots: List[str], priority: int, pose_of: Callable[[str], Optional[np.ndarray]]):
+        self.robot, self.robots, self.priority, self.pose_of = robot, robots, int(priority), pose_of
+        self.paths: Dict[str, np.ndarray] = {}
+        self.status: Dict[str, dict] = {}
+        self._last = None
+        self.pub_status = rospy.Publisher("planner/status", String, queue_size=1, latch=True)
+        for other in robots:
+            if other != robot:
+                rospy.Subscriber(f"/{other}/planner/reserved", Path, self._on_path, callback_args=other, queue_size=1)
+                rospy.Subscriber(f"/{other}/planner/status", String, self._on_status, callback_args=other, queue_size=5)
+
+    def _on_path(self, msg: Path, name: str):
+        self.paths[name] = np.array([[p.pose.position.x, p.pose.position.y] for p in msg.poses]).reshape(-1, 2)
+
+    def _on_status(self, msg: String, name: str):
+        try:
+            self.status[name] = json.loads(msg.data)
+        except ValueError:
+            rospy.logwarn_throttle(10.0, "%s: unreadable status from %s: %r", self.robot, name, msg.data[:80])
+
+    def peers(self) -> Dict[str, Peer]:
+        """The peers whose pose tf knows, with their announced path, priority and mode."""
+        out = {}
+        for other in self.robots:
+            if other == self.robot:
+                continue
+            pose = self.pose_of(other)
+            if pose is None:
+                continue
+            rem = self.paths.get(other)
+            if rem is None or not len(rem):
+                rem = pose[:2].reshape(1, 2)
+            st = self.status.get(other, {})
+            out[other] = Peer(other, int(st.get("priority", self.robots.index(other))), pose, rem,
+                              parked=bool(st.get("parked", len(rem) <= 1)), returning=bool(st.get("returning", False)))
+        return out
+
+    def publish_status(self, mission) -> None:
+        """This robot's status, when it changed."""
+        st = {"priority": self.priority, "parked": mission.state.value != "driving", "returning": mission.returning,
+              "waiting_for": mission.waiting_for, "siding": mission.siding is not None}
+        if st != self._last:
+            self.pub_status.publish(String(data=json.dumps(st)))
+            self._last = st
