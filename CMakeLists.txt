@@ -27,7 +27,7 @@ catkin_install_python(PROGRAMS
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 
-install(DIRECTORY launch maps params rviz urdf worlds
+install(DIRECTORY launch maps models params rviz urdf worlds
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
 )
 install(PROGRAMS menuTesis.sh
@@ -44,6 +44,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/fleet_corridor.test)
   add_rostest(test/fleet_three.test)
   add_rostest(test/goal_topic.test)
+  add_rostest(test/map_planning.test)
   add_rostest(test/mapping.test)
   add_rostest(test/move_base.test)
   add_rostest(test/prueba1_prm.test)

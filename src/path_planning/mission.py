@@ -10,6 +10,7 @@ from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
+from path_planning.collision import CollisionChecker, CompositeChecker
 from path_planning.control import ControllerParams, PathFollower
 from path_planning.coordination import (CoordinationParams, Coordinator, DeadlockDetector, Peer,
                                         parked_obstacles, rank_of, remaining_path, robot_box,
@@ -73,6 +74,7 @@ class Mission:
         self.retries = int(retries)
         self.log = log
         self.checker = make_checker(world, params)   # built once, outside the measured planning time
+        self._own_checker = True
         self.state = State.IDLE
         self.follower: Optional[PathFollower] = None
         self.result: Optional[PlanResult] = None
@@ -96,9 +98,11 @@ class Mission:
         return rank_of(self.coordinator.priority, self.done, self.robot)
 
     # -- planning ------------------------------------------------------------------------------------
-    def plan_to(self, goal: Sequence[float], pose: Sequence[float], run_id: str = "") -> PlanResult:
-        """Plan a new goal from ``pose``; on success the robot starts driving, else it stays put."""
-        result, attempts, params = self._solve(goal, pose, self.world, self.checker)
+    def plan_to(self, goal: Sequence[float], pose: Sequence[float], extra_obstacles=(), run_id: str = "") -> PlanResult:
+        """Plan a new goal from ``pose`` (around ``extra_obstacles``, kept for this goal's replans);
+        on success the robot starts driving, else it stays put."""
+        self._around = {b.name: b for b in extra_obstacles}
+        result, attempts, params = self._solve(goal, pose, *self._with_boxes(tuple(extra_obstacles), self.params))
         start = (float(pose[0]), float(pose[1]))
         self.record = RunRecord(run_id=run_id, robot=self.robot, algorithm=params.algorithm,
                                 seed=result.seed, sigma=params.rrt.sigma if params.algorithm == "rrt" else None,
@@ -110,7 +114,7 @@ class Mission:
                                                                       result.length, result.time_s)
         rec.attempts = attempts
         self.result = result
-        self.siding, self.returning, self._strikes, self._around = None, False, {}, {}
+        self.siding, self.returning, self._strikes = None, False, {}
         if result:
             self.goal = np.asarray(goal[:2], dtype=float)
             self._drive(result.path, pose)
@@ -145,9 +149,7 @@ class Mission:
     def _replan(self, pose, why: str = "") -> Optional[PlanResult]:
         """Plan the current goal again from ``pose``, around the parked robots found blocking this
         goal so far: the same run, one more replan."""
-        boxes = tuple(self._around.values())
-        world = self.world.with_boxes(boxes) if boxes else self.world
-        checker = make_checker(world, self.params) if boxes else self.checker
+        world, checker = self._with_boxes(tuple(self._around.values()), self.params)
         result, _, _ = self._solve(self.goal, pose, world, checker)
         if not result:
             self.log(f"{self.robot}: replanning {why} failed ({result.reason or result.status.value})")
@@ -157,6 +159,20 @@ class Mission:
         self.siding = None
         self._drive(result.path, pose)
         return result
+
+    def _with_boxes(self, boxes, params: PlannerParams):
+        """The world and checker with ``boxes`` (robots) added, on the map checker when one is used."""
+        if not boxes and params.clearance == self.params.clearance:
+            return self.world, self.checker
+        world = self.world.with_boxes(boxes)
+        if self._own_checker:
+            return world, make_checker(world, params)
+        return world, CompositeChecker([self.checker, make_checker(World(tuple(boxes), bounds=self.checker.bounds), params)])
+
+    def use_checker(self, checker: CollisionChecker) -> None:
+        """Plan on ``checker`` from now on (a map in place of the world's boxes)."""
+        self.checker = checker
+        self._own_checker = False
 
     def cancel(self) -> None:
         """Drop the goal: the robot stops (``tick`` returns zero) until the next ``plan_to``."""
@@ -236,9 +252,10 @@ class Mission:
             half = min(p.safe_distance - self.params.clearance + 0.05, dist - self.params.clearance - 0.05)
             if half > 0.02 and dist < p.siding_radius + p.safe_distance:
                 boxes.append(robot_box(q.name, q.pose, half))
-        world = self.world.with_boxes(boxes) if boxes else self.world
-        params = PlannerParams(algorithm="visibility", clearance=self.params.clearance)   # exact, deterministic
-        checker = make_checker(world, params)
+        # exact and deterministic on the world's boxes; on a map, the robot's own planner
+        params = (PlannerParams(algorithm="visibility", clearance=self.params.clearance) if self._own_checker
+                  else self.params)
+        world, checker = self._with_boxes(boxes, params)
         for c in siding_candidates(checker, pose, avoid, points, p)[:SIDING_TRIES]:
             r = plan(world, pose[:2], c, params, checker=checker)
             if r:

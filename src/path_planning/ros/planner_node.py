@@ -39,6 +39,7 @@ from path_planning.params import ParamError, PlannerParams, load_params
 from path_planning.planners.result import PlanResult
 from path_planning.ros import markers as mk
 from path_planning.ros.fleet_peers import FleetPeers, fleet_robots
+from path_planning.ros.map_source import MapSource
 from path_planning.ros.move_base_server import MoveBaseServer
 from path_planning.world import WorldError, build_world, package_root
 
@@ -46,7 +47,8 @@ PLANNER_KEYS = ("algorithm", "iterations", "sigma", "seed", "clearance", "extrac
                 "neighbours", "region", "goal_bias", "goal_radius", "sample_clearance")
 # Every private parameter the node (and its move_base server) reads: any other key is a typo.
 NODE_KEYS = ("robot", "frame_id", "robots", "priority", "obstacles", "visualize_growth", "run_id", "results_dir",
-             "contacts_topic", "world", "controller", "retries", "goal", "params_file", "planner", "goal_timeout")
+             "contacts_topic", "world", "controller", "retries", "goal", "params_file", "planner", "goal_timeout",
+             "map_source", "map_topic", "allow_unknown")
 
 
 class ConfigError(ValueError):
@@ -109,6 +111,7 @@ class PlannerNode:
         self.fleet = FleetPeers(self.robot, self.robots, self.priority, self.pose_of)
         rospy.Subscriber("move_base_simple/goal", PoseStamped, self._on_goal, queue_size=1)
         rospy.Subscriber(self.contacts_topic, DiagnosticArray, self._on_contacts, queue_size=10)
+        self.map_source = MapSource(self)
         self._publish_world()
         self.move_base = MoveBaseServer(self)
         rospy.loginfo("%s %s: world %s + obstacles '%s' (%d boxes), priority %d of %s", self.robot,
@@ -292,6 +295,7 @@ class PlannerNode:
 
     def spin(self):
         pose = self.wait_for_pose()
+        self.map_source.wait()
         self._publish_reserved(pose)
         if self.goal_param is not None:
             self.start_goal(self.goal_param, pose)
@@ -310,6 +314,7 @@ class PlannerNode:
             if goal is not None:
                 self.move_base.replaced()
                 self.start_goal(goal, pose)
+            self.map_source.tick(pose)
             self.move_base.tick(pose)
             tick = self.mission.tick(pose, self.fleet.peers(), dt)
             driving = self.mission.state == State.DRIVING
