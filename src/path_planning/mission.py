@@ -17,8 +17,8 @@ from path_planning.coordination import (CoordinationParams, Coordinator, Deadloc
                                         siding_candidates)
 from path_planning.metrics import RunRecord
 from path_planning.params import PlannerParams
-from path_planning.planners import make_checker, plan
-from path_planning.planners.result import PlanResult, Status
+from path_planning.planners import derive_seed, make_checker, plan
+from path_planning.planners.result import PlanResult
 from path_planning.world import World
 
 SIDING_TRIES = 12   # nearest siding candidates tried before giving up for this step
@@ -106,7 +106,7 @@ class Mission:
         start = (float(pose[0]), float(pose[1]))
         self.record = RunRecord(run_id=run_id, robot=self.robot, algorithm=params.algorithm,
                                 seed=result.seed, sigma=params.rrt.sigma if params.algorithm == "rrt" else None,
-                                iterations_budget=params.iterations, start_x=start[0], start_y=start[1],
+                                iterations_budget=params.budget(), start_x=start[0], start_y=start[1],
                                 goal_x=float(goal[0]), goal_y=float(goal[1]))
         rec = self.record
         rec.status, rec.success, rec.reason = result.status.name, bool(result), result.reason
@@ -123,21 +123,23 @@ class Mission:
         return result
 
     def _solve(self, goal, pose, world, checker):
-        params = self.params
-        if params.seed is not None and self._plans:
-            params = replace(params, seed=params.seed + self._plans)  # a replan draws new samples
+        base = self.params
+        trial = self._plans       # every plan (a new goal, a replan) is a trial of its own
         self._plans += 1
         start, goal = (float(pose[0]), float(pose[1])), (float(goal[0]), float(goal[1]))
-        result = plan(world, start, goal, params, checker=checker)
-        attempts = 1
-        while result.status == Status.NO_PATH and attempts <= self.retries and result.iterations > 0:
-            # A sampling planner that ran out of luck (not a query with no path): the next seed.
-            self.log(f"{self.robot} {params.algorithm}: {result.reason}; retrying with seed "
-                     f"{None if params.seed is None else params.seed + 1000 * attempts}")
-            if params.seed is not None:
-                params = replace(params, seed=self.params.seed + 1000 * attempts)
+        attempts = 0
+        while True:
+            # the first plan keeps the configured seed (the thesis's runs repeat exactly); replans and
+            # retries draw streams of their own
+            params = base if base.seed is None or trial == attempts == 0 else \
+                replace(base, seed=derive_seed(base.seed, self.robot, trial, attempts))
             result = plan(world, start, goal, params, checker=checker)
             attempts += 1
+            if not result.status.retryable or attempts > self.retries:
+                break
+            # the budget ran out (not a query with no path): another seed may succeed
+            self.log(f"{self.robot} {params.algorithm}: {result.status.name}: {result.reason}; retry {attempts} "
+                     f"of {self.retries} with a new seed")
         return result, attempts, params
 
     def _drive(self, path, pose) -> None:

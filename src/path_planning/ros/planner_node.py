@@ -36,6 +36,7 @@ from path_planning.coordination import CoordinationParams
 from path_planning.metrics import append_csv
 from path_planning.mission import Mission, State
 from path_planning.params import ParamError, PlannerParams, load_params
+from path_planning.planners import registry
 from path_planning.planners.result import PlanResult
 from path_planning.ros import markers as mk
 from path_planning.ros.fleet_peers import FleetPeers, fleet_robots
@@ -43,9 +44,9 @@ from path_planning.ros.map_source import MapSource
 from path_planning.ros.move_base_server import MoveBaseServer
 from path_planning.world import WorldError, build_world, package_root
 
-PLANNER_KEYS = ("algorithm", "iterations", "sigma", "seed", "clearance", "extraction", "smooth",
-                "neighbours", "region", "goal_bias", "goal_radius", "sample_clearance")
-# Every private parameter the node (and its move_base server) reads: any other key is a typo.
+# flat private params the node reads: the shared ones and every registered planner's (routed to the chosen one)
+PLANNER_KEYS = tuple(dict.fromkeys(PlannerParams.shared_names() + [n for m in registry.modules() for n in m.Params.names()]))
+# Every private parameter the node (and its move_base server and map source) reads: any other key is a typo.
 NODE_KEYS = ("robot", "frame_id", "robots", "priority", "obstacles", "visualize_growth", "run_id", "results_dir",
              "contacts_topic", "world", "controller", "retries", "goal", "params_file", "planner", "goal_timeout",
              "map_source", "map_topic", "allow_unknown")
@@ -136,7 +137,11 @@ class PlannerNode:
             overrides = {k: rospy.get_param("~" + k) for k in PLANNER_KEYS if rospy.has_param("~" + k)}
             if overrides.get("seed") in ("", "none", "None"):
                 overrides["seed"] = None
-            return base.with_overrides(**overrides)
+            params, foreign = base.split_overrides(**overrides)
+            for key, owners in foreign.items():
+                rospy.logwarn("%s: ~%s=%r not used: %s has no parameter '%s' (it is one of %s)", self.robot, key,
+                              overrides[key], params.algorithm, key, ", ".join(owners))
+            return params
         except ParamError as exc:
             raise ConfigError(str(exc)) from None
 
