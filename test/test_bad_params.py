@@ -8,7 +8,7 @@ import rospy
 import rostest
 
 CASES = [
-    (["_sigma:=5"], ["sigma=5", "[0.1, 0.9]"]),
+    (["_algorithm:=rrt", "_sigma:=5"], ["sigma=5", "[0.1, 0.9]"]),
     (["_algorithm:=dijkstra"], ["algorithm='dijkstra'", "rrt, prm"]),
     (["_obstacles:=nope"], ["unknown obstacle set 'nope'", "prueba3"]),
     (["_goal:=[1, x]"], ["~goal=", "two numbers"]),
