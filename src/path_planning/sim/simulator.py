@@ -1,4 +1,5 @@
-"""The pybullet world: static wall boxes from the ``.world`` file and N TurtleBot3 Burgers driven
+"""The pybullet world: the ``.world`` file's collision elements (boxes, cylinders, spheres, meshes, at
+their full 3-D poses: the same solids the planners' footprints come from) and N TurtleBot3 Burgers driven
 through velocity motors on their wheel joints.
 
 ``Simulator.step(commands)`` advances one physics step and returns a ``SimState``: per robot the
@@ -25,7 +26,10 @@ from path_planning.sim.lidar import LidarModel
 from path_planning.sim.params import RobotSpec, SimError, SimParams, SpawnError
 from path_planning.sim.robot import (LEFT_JOINT, RIGHT_JOINT, Pose2D, RobotGeometry, WheelOdometry,
                                      read_geometry, urdf_for_pybullet, wrap)
+from path_planning.footprint import Solid
+from path_planning.sdf import pose_matrix
 from path_planning.world import World, load_world
+from trimesh.transformations import quaternion_from_matrix
 
 # fixed links merged into their parents (2 moving links per robot instead of 7: twice as fast);
 # implicit cylinders (not convex hulls) for wheels that roll round
@@ -133,6 +137,17 @@ def _quiet_stdout():
         os.close(saved)
 
 
+def _quaternion(m: np.ndarray) -> List[float]:
+    """(x, y, z, w) of a 4×4 transform's rotation."""
+    w, x, y, z = quaternion_from_matrix(m)
+    return [float(x), float(y), float(z), float(w)]
+
+
+def _solid_of_box(b) -> Solid:
+    """A box footprint given without its solid (a World built in code) as a solid of its height."""
+    return Solid(b.name, "box", pose_matrix((b.cx, b.cy, b.z, 0.0, 0.0, b.yaw)), (b.size_x, b.size_y, b.size_z))
+
+
 def _saturate(v: float, limit: float) -> float:
     return max(-limit, min(limit, v))
 
@@ -179,43 +194,62 @@ class Simulator:
         plane = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c)
         self._ground = pb.createMultiBody(0, plane, physicsClientId=c)
         pb.changeDynamics(self._ground, -1, lateralFriction=1.0, physicsClientId=c)
-
         self._wall_of_body: Dict[int, str] = {}
-        for wall in self.world.walls:
-            half = [wall.size_x / 2.0, wall.size_y / 2.0, wall.size_z / 2.0]
-            shape = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=half, physicsClientId=c)
-            visual = pb.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=[0.75, 0.35, 0.25, 1],
-                                          physicsClientId=c) if params.gui else -1
-            body = pb.createMultiBody(0, shape, visual, basePosition=[wall.cx, wall.cy, wall.z],
-                                      baseOrientation=pb.getQuaternionFromEuler([0, 0, wall.yaw]),
-                                      physicsClientId=c)
-            self._wall_of_body[body] = wall.name
-
+        for solid in self.world.solids or [_solid_of_box(b) for b in self.world.walls]:
+            self._wall_of_body[self._add_solid(solid, params.gui)] = solid.name
         self._urdf_tmp = urdf_for_pybullet(params.urdf)
         for i, spec in enumerate(params.robots):
-            with _quiet_stdout():  # the URDF merge prints every link it merges
-                body = pb.loadURDF(self._urdf_tmp, [spec.x, spec.y, 0.0], pb.getQuaternionFromEuler([0, 0, spec.yaw]),
-                                   flags=_URDF_FLAGS, physicsClientId=c)
-            n_joints = pb.getNumJoints(body, physicsClientId=c)
-            names = {pb.getJointInfo(body, j, physicsClientId=c)[1].decode(): j for j in range(n_joints)}
-            joints = (names[LEFT_JOINT], names[RIGHT_JOINT])
-            # the tyres grip; everything else (the caster above all) is a frictionless skid
-            for link in range(-1, n_joints):
-                mu = params.wheel_friction if link in joints else 0.0
-                pb.changeDynamics(body, link, lateralFriction=mu, rollingFriction=0.0, spinningFriction=0.0,
-                                  physicsClientId=c)
-            spawn = Pose2D(spec.x, spec.y, wrap(spec.yaw))
-            odom = WheelOdometry(self.geometry, spawn, (0.0, 0.0), params.odom_noise,
-                                 np.random.default_rng([params.seed, 2, i]))
-            info = pb.getDynamicsInfo(body, -1, physicsClientId=c)
-            robot = _Robot(spec=spec, body=body, joints=joints, odom=odom, spawn=spawn, inertial=(info[3], info[4]),
-                           inertial_inv=pb.invertTransform(info[3], info[4]), joint_list=list(joints))
-            self._robots.append(robot)
-            self._by_name[spec.name] = robot
-            self._check_clear(robot, spawn, "spawned")
-            self._drive(robot, 0.0, 0.0)
-        # (body A, body B) of a contact point -> what each robot involved touches: one dict lookup
-        # per contact point (wheel-ground points, most of them, miss)
+            self._add_robot(i, spec)
+        self._contact_table()
+        pb.performCollisionDetection(physicsClientId=c)
+
+    def _add_solid(self, solid, gui: bool) -> int:
+        """One static body for a collision element, at its full 3-D pose: box, cylinder, sphere or
+        a triangle mesh (pybullet's concave static mesh)."""
+        c = self._cid
+        if solid.kind == "box":
+            geo = dict(shapeType=pb.GEOM_BOX, halfExtents=[v / 2.0 for v in solid.size])
+        elif solid.kind == "cylinder":
+            geo = dict(shapeType=pb.GEOM_CYLINDER, radius=solid.size[0], height=solid.size[1])
+        elif solid.kind == "sphere":
+            geo = dict(shapeType=pb.GEOM_SPHERE, radius=solid.size[0])
+        else:
+            geo = dict(shapeType=pb.GEOM_MESH, vertices=solid.vertices.tolist(), indices=solid.faces.ravel().tolist())
+        shape = pb.createCollisionShape(physicsClientId=c, **geo)
+        vis = dict(geo)
+        if solid.kind == "cylinder":
+            vis["length"] = vis.pop("height")
+        visual = pb.createVisualShape(rgbaColor=[0.75, 0.35, 0.25, 1], physicsClientId=c, **vis) if gui else -1
+        return pb.createMultiBody(0, shape, visual, basePosition=solid.pose[:3, 3].tolist(),
+                                  baseOrientation=_quaternion(solid.pose), physicsClientId=c)
+
+    def _add_robot(self, i: int, spec: RobotSpec) -> None:
+        c, params = self._cid, self.params
+        with _quiet_stdout():  # the URDF merge prints every link it merges
+            body = pb.loadURDF(self._urdf_tmp, [spec.x, spec.y, 0.0], pb.getQuaternionFromEuler([0, 0, spec.yaw]),
+                               flags=_URDF_FLAGS, physicsClientId=c)
+        n_joints = pb.getNumJoints(body, physicsClientId=c)
+        names = {pb.getJointInfo(body, j, physicsClientId=c)[1].decode(): j for j in range(n_joints)}
+        joints = (names[LEFT_JOINT], names[RIGHT_JOINT])
+        # the tyres grip; everything else (the caster above all) is a frictionless skid
+        for link in range(-1, n_joints):
+            mu = params.wheel_friction if link in joints else 0.0
+            pb.changeDynamics(body, link, lateralFriction=mu, rollingFriction=0.0, spinningFriction=0.0,
+                              physicsClientId=c)
+        spawn = Pose2D(spec.x, spec.y, wrap(spec.yaw))
+        odom = WheelOdometry(self.geometry, spawn, (0.0, 0.0), params.odom_noise,
+                             np.random.default_rng([params.seed, 2, i]))
+        info = pb.getDynamicsInfo(body, -1, physicsClientId=c)
+        robot = _Robot(spec=spec, body=body, joints=joints, odom=odom, spawn=spawn, inertial=(info[3], info[4]),
+                       inertial_inv=pb.invertTransform(info[3], info[4]), joint_list=list(joints))
+        self._robots.append(robot)
+        self._by_name[spec.name] = robot
+        self._check_clear(robot, spawn, "spawned")
+        self._drive(robot, 0.0, 0.0)
+
+    def _contact_table(self) -> None:
+        """(body A, body B) of a contact point -> what each robot involved touches: one dict lookup
+        per contact point (wheel-ground points, most of them, miss)."""
         self._contact_of: Dict[Tuple[int, int], Tuple[Tuple[int, Contact], ...]] = {}
         for i, r in enumerate(self._robots):
             for body, wall in self._wall_of_body.items():
@@ -226,7 +260,6 @@ class Simulator:
                 if k != i:
                     self._contact_of[(r.body, other.body)] = ((i, Contact("robot", other.spec.name)),
                                                               (k, Contact("robot", r.spec.name)))
-        pb.performCollisionDetection(physicsClientId=c)
 
     def _check_clear(self, robot: _Robot, pose: Pose2D, verb: str) -> None:
         """Raise SpawnError if the robot at ``pose`` overlaps a wall or another robot."""
