@@ -23,6 +23,7 @@ catkin_install_python(PROGRAMS
   scripts/run_monitor
   scripts/sim_node
   scripts/world_markers
+  scripts/world_info
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 

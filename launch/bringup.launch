@@ -5,8 +5,9 @@
   <arg name="sim" default="true" doc="start the simulator (false: use one that is already running; the r1_/r2_ poses are then not applied)"/>
   <arg name="gui" default="false" doc="open the pybullet window"/>
   <arg name="rtf" default="1.0" doc="simulator real-time factor; 0 = as fast as possible"/>
-  <arg name="world" default="$(find path_planning)/worlds/mundo.world" doc="Gazebo SDF world"/>
-  <arg name="map" default="$(find path_planning)/maps/mapa.yaml" doc="map served on /map for Rviz (map_server format)"/>
+  <arg name="world" default="$(find path_planning)/worlds/mundo.world" doc="Gazebo SDF world, for the simulator, the planners, the map and the markers (model:// through GAZEBO_MODEL_PATH)"/>
+  <arg name="bounds" default="" doc="planning bounds 'x_min x_max y_min y_max', m; empty: the world's (its WORLD.yaml, else its extent + 0.5 m)"/>
+  <arg name="map" default="$(eval find('path_planning') + '/maps/mapa.yaml' if arg('world').endswith('/mundo.world') else '')" doc="map served on /map (map_server format); empty: the world rasterized (the default for any world but mundo.world)"/>
   <arg name="obstacles" default="prueba1" doc="virtual obstacle set for both robots (params/obstacles.yaml)"/>
   <arg name="obstacles_r1" default="$(arg obstacles)" doc="r1's obstacle set (Prueba 3 PRM: prueba3_prm_r1)"/>
   <arg name="obstacles_r2" default="$(arg obstacles)" doc="r2's obstacle set (Prueba 3 PRM: prueba3_prm_r2)"/>
@@ -54,6 +55,8 @@
 
   <include file="$(find path_planning)/launch/includes/planner.launch.xml">
     <arg name="robot" value="r1"/>
+    <arg name="world" value="$(arg world)"/>
+    <arg name="bounds" value="$(arg bounds)"/>
     <arg name="algorithm" value="$(arg algorithm_r1)"/>
     <arg name="map_source" value="$(arg map_source_r1)"/>
     <arg name="allow_unknown" value="$(arg allow_unknown)"/>
@@ -71,6 +74,8 @@
   </include>
   <include file="$(find path_planning)/launch/includes/planner.launch.xml">
     <arg name="robot" value="r2"/>
+    <arg name="world" value="$(arg world)"/>
+    <arg name="bounds" value="$(arg bounds)"/>
     <arg name="algorithm" value="$(arg algorithm_r2)"/>
     <arg name="map_source" value="$(arg map_source_r2)"/>
     <arg name="allow_unknown" value="$(arg allow_unknown)"/>

@@ -16,8 +16,10 @@
   <arg name="publish_tf" default="true"
        doc="the mapper publishes the corrected map -> rX/odom (the simulator's perfect one is then off); false: the simulator's ground truth"/>
   <arg name="rviz" default="false" doc="start rviz showing /map"/>
+  <arg name="world" default="$(find path_planning)/worlds/mundo.world" doc="Gazebo SDF world to map"/>
 
   <include file="$(find path_planning)/launch/sim.launch">
+    <arg name="world" value="$(arg world)"/>
     <arg name="rtf" value="$(arg rtf)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="odom_noise" value="$(arg odom_noise)"/>

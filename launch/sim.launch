@@ -4,7 +4,7 @@
        map -> rX/odom -> rX/base_footprint -> rX/base_link -> rX/base_scan, and /clock (sim time).
        map -> rX/odom is perfect localization (ground truth), not a localization node. -->
   <arg name="world" default="$(find path_planning)/worlds/mundo.world"
-       doc="Gazebo SDF world; its collision boxes become the simulator's walls"/>
+       doc="Gazebo SDF world; its collision elements (boxes, cylinders, spheres, meshes) become the simulator's static bodies"/>
   <arg name="gui" default="false" doc="open the pybullet window (needs a display)"/>
   <arg name="rtf" default="1.0" doc="real-time factor the simulator paces to; 0 = as fast as possible"/>
   <arg name="seed" default="0" doc="seed of the lidar and odometry noise"/>
@@ -21,11 +21,15 @@
 
   <arg name="map_tf" default="true" doc="publish map -> rX/odom from ground truth (perfect localization); false when the mapper localizes"/>
   <arg name="serve_map" default="true" doc="serve a map on /map and static_map (map_server format), as the thesis's map_server"/>
-  <arg name="map" default="$(find path_planning)/maps/mapa.yaml" doc="the map_server YAML to serve (made by mapping.launch)"/>
+  <arg name="map" default="$(eval find('path_planning') + '/maps/mapa.yaml' if arg('world').endswith('/mundo.world') else '')"
+       doc="the map_server YAML to serve (made by mapping.launch); empty: the world rasterized over its bounds (the default for any world but mundo.world, whose map is maps/mapa.yaml)"/>
 
   <param name="/use_sim_time" value="true"/>
 
-  <node if="$(arg serve_map)" pkg="path_planning" type="map_server" name="map_server" args="$(arg map)"/>
+  <group if="$(arg serve_map)">
+    <node if="$(eval arg('map') != '')" pkg="path_planning" type="map_server" name="map_server" args="$(arg map)"/>
+    <node if="$(eval arg('map') == '')" pkg="path_planning" type="map_server" name="map_server" args="--world $(arg world)"/>
+  </group>
 
   <node pkg="path_planning" type="sim_node" name="sim" output="screen" required="true">
     <param name="world" value="$(arg world)"/>

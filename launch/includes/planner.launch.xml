@@ -1,6 +1,8 @@
 <launch>
   <!-- One robot's planner node, in the robot's namespace. Included once per robot by bringup.launch. -->
   <arg name="robot" doc="robot namespace, e.g. r1"/>
+  <arg name="world" default="$(find path_planning)/worlds/mundo.world" doc="Gazebo SDF world planned in"/>
+  <arg name="bounds" default="" doc="planning bounds 'x_min x_max y_min y_max', m; empty: the world's"/>
   <arg name="algorithm" default="rrt" doc="rrt | prm"/>
   <arg name="goal" default="" doc="goal 'X Y' in map, m; empty: wait for a 2D Nav Goal on /ROBOT/move_base_simple/goal"/>
   <arg name="obstacles" default="prueba1" doc="virtual obstacle set of params/obstacles.yaml (prueba1, prueba2:4,1,7, prueba3, prueba3_prm_r1, ...)"/>
@@ -19,6 +21,8 @@
   <group ns="$(arg robot)">
     <node pkg="path_planning" type="planner_node" name="planner" output="screen">
       <param name="robot" value="$(arg robot)"/>
+      <param name="world" value="$(arg world)"/>
+      <param name="bounds" value="$(arg bounds)"/>
       <param name="algorithm" value="$(arg algorithm)"/>
       <param name="goal" value="$(arg goal)"/>
       <param name="obstacles" value="$(arg obstacles)"/>

@@ -30,7 +30,10 @@ class _Parser(argparse.ArgumentParser):
 
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="plan", description="Plan a path with the thesis's RRT or PRM, or the optimal reference.")
-    p.add_argument("--world", help="Gazebo SDF world (default: worlds/mundo.world)")
+    p.add_argument("--world", help="Gazebo SDF world (default: worlds/mundo.world; model:// through GAZEBO_MODEL_PATH)")
+    p.add_argument("--bounds", nargs=4, type=float, metavar=("XMIN", "XMAX", "YMIN", "YMAX"),
+                   help="planning bounds [m] (default: the world's WORLD.yaml, else its extent + 0.5 m)")
+    p.add_argument("--strict", action="store_true", help="a world element that cannot be used is an error")
     p.add_argument("--obstacles", default="prueba1",
                    help="virtual obstacle set of params/obstacles.yaml: prueba1, prueba2:4,1,7, prueba2_all, "
                         "prueba3, prueba3_prm_r1, prueba3_prm_r2, none (default prueba1)")
@@ -84,6 +87,10 @@ def plot(path: str, res: PlanResult, world, checker, title: str = "") -> None:
         ax.imshow(img, origin="lower", extent=(gx0, gx1, gy0, gy1), cmap="gray", vmin=0, vmax=1)
     for b in (world.boxes if world is not None else ()):
         ax.add_patch(Polygon(b.corners(), closed=True, fc="0.35" if b.kind == "wall" else "gold", ec="k", lw=0.5))
+    for c in (world.circles if world is not None else ()):
+        ax.add_patch(plt.Circle((c.cx, c.cy), c.radius, fc="0.35", ec="k", lw=0.5))
+    for ring in (r for p in (world.polygons if world is not None else ()) for r in p.rings()):
+        ax.add_patch(Polygon(ring, closed=True, fc="none", ec="0.2", lw=1.0, hatch="//"))
     if len(res.tree_edges):
         segs = res.tree_nodes[np.asarray(res.tree_edges, dtype=int)]
         ax.add_collection(LineCollection(segs, colors="tab:blue", linewidths=0.4, alpha=0.6))
@@ -113,7 +120,8 @@ def main(argv: Optional[List[str]] = None) -> int:
         if args.region:
             overrides["region"] = list(parse_region(args.region))
         params = params.with_overrides(**overrides)
-        world, oset = build_world(args.world, args.obstacles, args.obstacles_file)
+        world, oset = build_world(args.world, args.obstacles, args.obstacles_file, bounds=args.bounds,
+                                  strict=args.strict, warn=lambda m: print(f"plan: warning: {m}", file=sys.stderr))
         if oset.region is not None and params.region is None:
             params = params.with_overrides(region=list(oset.region))
         if args.map:

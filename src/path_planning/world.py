@@ -137,6 +137,7 @@ class World:
     skipped: Tuple[Tuple[str, str], ...] = ()
     above_band: Tuple[str, ...] = ()
     bounds_from: str = "explicit"
+    model_path: Tuple[str, ...] = ()
 
     @property
     def walls(self) -> Tuple[Box, ...]:
@@ -301,7 +302,7 @@ def load_world(path: str, bounds: Optional[Sequence[float]] = None, robot_top: O
         b, how = (ext[0] - m, ext[1] + m, ext[2] - m, ext[3] + m), f"obstacle extent + {m} m"
     world = World(boxes=tuple(boxes), circles=tuple(circles), polygons=tuple(polys), bounds=b, source=path,
                   band=(0.0, top), skipped=tuple(content.skipped), above_band=tuple(above),
-                  solids=tuple(content.solids), bounds_from=how)
+                  solids=tuple(content.solids), bounds_from=how, model_path=tuple(content.search))
     if content.skipped:
         msg = (f"{path}: {len(content.skipped)} element(s) not used: {_skipped_text(content.skipped)}"
                f" (model path searched for model://: {', '.join(content.search)}; add folders with GAZEBO_MODEL_PATH)")
@@ -455,11 +456,20 @@ def default_obstacles_path() -> str:
     return os.path.join(package_root(), "params", "obstacles.yaml")
 
 
+def parse_bounds(value) -> Optional[Tuple[float, float, float, float]]:
+    """Bounds from a CLI flag, launch arg or param: "" / None (from the world), "x0 x1 y0 y1", or a list."""
+    if value is None or (isinstance(value, str) and not value.strip()):
+        return None
+    if isinstance(value, str):
+        value = value.replace(",", " ").split()
+    return _check_bounds(value, "bounds")
+
+
 def build_world(world_path: Optional[str] = None, obstacles: str = "none",
                 obstacles_path: Optional[str] = None, bounds: Optional[Sequence[float]] = None,
-                strict: bool = False) -> Tuple[World, ObstacleSet]:
+                strict: bool = False, warn=None) -> Tuple[World, ObstacleSet]:
     """The planning world: SDF obstacles plus a named virtual obstacle set. Returns (world, set)."""
-    world = load_world(world_path or default_world_path(), bounds, strict=strict)
+    world = load_world(world_path or default_world_path(), bounds, strict=strict, warn=warn)
     cat = ObstacleCatalog.load(obstacles_path or default_obstacles_path())
     oset = cat.get(obstacles)
     return world.with_boxes(oset.boxes), oset

@@ -221,3 +221,31 @@ def test_house_doorway_under_a_lintel_and_furniture_refused(tb3):
     assert xs.min() < 2.2 and xs.max() > 2.4 and np.all(np.abs(r.path[:, 1] - 0.4) < 0.5)   # through the door
     r = plan(w, (1.2, 0.4), (6.36, -3.19), PlannerParams(algorithm="rrt"), checker=checker)
     assert r.status == Status.GOAL_IN_COLLISION and "cafe_table::" in r.reason
+
+
+def test_world_info_prints_what_was_loaded(root, capsys, tmp_path):
+    from path_planning.world_info import main
+    assert main([os.path.join(root, "worlds", "shapes.world")]) == 0
+    out = capsys.readouterr().out
+    for needle in ("8 box, 5 cylinder, 1 mesh, 2 sphere", "6 boxes, 7 circles, 1 polygons", "z 0.000 .. 0.241 m",
+                   "x -4.500 .. 9.600", "obstacle extent + 0.5 m", "lintel, table::top", "skipped: 0",
+                   os.path.join(root, "models")):
+        assert needle in out
+    p = tmp_path / "w.world"
+    p.write_text("<sdf version='1.6'><world name='w'><include><uri>model://nope</uri></include>"
+                 "<model name='m'><link name='L'><collision name='c'><geometry><box><size>1 1 1</size></box>"
+                 "</geometry></collision></link></model></world></sdf>")
+    assert main([str(p)]) == 0 and "include model://nope: unresolved" in capsys.readouterr().out
+    assert main([str(p), "--strict"]) == 2 and "model://nope" in capsys.readouterr().err
+
+
+def test_plan_cli_bounds_and_strict(root, capsys):
+    from path_planning.cli import main
+    shapes = os.path.join(root, "worlds", "shapes.world")
+    assert main(["--world", shapes, "--obstacles", "none", "--start", "5", "0", "--goal", "7.5", "0",
+                 "--algorithm", "visibility", "--json"]) == 0
+    assert main(["--world", shapes, "--obstacles", "none", "--start", "5", "0", "--goal", "7.5", "0",
+                 "--bounds", "0", "7", "-3", "3"]) != 0             # the goal is outside the explicit bounds
+    mundo = os.path.join(root, "worlds", "mundo.world")
+    assert main(["--world", mundo, "--strict", "--start", "3", "-2", "--goal", "-2.5", "-0.5"]) == 2
+    assert "model://sun" in capsys.readouterr().err

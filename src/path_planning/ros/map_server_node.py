@@ -14,10 +14,13 @@ from nav_msgs.msg import MapMetaData
 from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 from nav_msgs.srv import GetMap, GetMapResponse
 
-from path_planning.mapio import MapError, load_map
+from path_planning.mapio import MapError, grid_from_world, load_map
+from path_planning.world import WorldError, load_world
 from path_planning.ros.map_msgs import metadata, to_msg
 
-USAGE = "usage: map_server <map.yaml>   (private param ~frame_id, default 'map')"
+USAGE = ("usage: map_server <map.yaml> | map_server --world <file.world> [--resolution M]\n"
+         "  (a world is rasterized over its bounds: a cell is occupied when its centre is inside a footprint\n"
+         "   in the robot's height band; private param ~frame_id, default 'map')")
 
 
 class MapServerNode:
@@ -38,14 +41,24 @@ class MapServerNode:
         return GetMapResponse(map=self.msg)
 
 
+def world_grid(path: str, resolution: float):
+    """A world's map: its footprints rasterized over its bounds."""
+    world = load_world(path, warn=lambda m: print(f"map_server: {m}", file=sys.stderr))
+    x0, x1, y0, y1 = world.bounds
+    grid = grid_from_world(world, resolution, origin=(x0, y0), size=(x1 - x0, y1 - y0))
+    grid.source = path
+    return grid
+
+
 def main(argv=None):
     args = rospy.myargv(argv if argv is not None else sys.argv)[1:]
-    if len(args) != 1 or args[0].startswith("-"):
+    world_mode = len(args) in (2, 4) and args[0] == "--world" and (len(args) == 2 or args[2] == "--resolution")
+    if not world_mode and (len(args) != 1 or args[0].startswith("-")):
         print(USAGE, file=sys.stderr)
         sys.exit(1)
-    try:
-        grid = load_map(args[0])  # before init_node: a bad file fails even without a master
-    except MapError as exc:
+    try:  # before init_node: a bad file fails even without a master
+        grid = world_grid(args[1], float(args[3]) if len(args) == 4 else 0.05) if world_mode else load_map(args[0])
+    except (MapError, WorldError, ValueError) as exc:
         print(f"map_server: {exc}", file=sys.stderr)
         sys.exit(1)
     rospy.init_node("map_server")

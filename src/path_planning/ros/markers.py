@@ -1,7 +1,10 @@
-"""Marker conversions: the world's walls and virtual obstacles as ``visualization_msgs`` markers.
+"""Marker conversions: the world's obstacles and virtual obstacles as ``visualization_msgs`` markers.
 
 Walls are white CUBEs and virtual obstacles yellow CUBEs, as the thesis drew them in Rviz (one
-CUBE each: a CUBE_LIST cannot rotate its cubes one by one, and rotated walls exist).
+CUBE each: a CUBE_LIST cannot rotate its cubes one by one, and rotated walls exist). Round
+footprints (cylinders, spheres) are white CYLINDERs, other footprints (meshes, tilted elements) a
+white LINE_STRIP outline per ring, all in the walls' namespace. What the markers show is what the
+planners avoid: the footprints in the robot's height band.
 """
 from __future__ import annotations
 
@@ -12,7 +15,7 @@ from geometry_msgs.msg import Point, Quaternion
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
-from path_planning.world import Box, World
+from path_planning.world import Box, Circle, Polygon, World
 
 WHITE = (1.0, 1.0, 1.0, 1.0)
 YELLOW = (1.0, 0.85, 0.0, 1.0)
@@ -44,11 +47,43 @@ def box_marker(box: Box, marker_id: int, ns: str, rgba, frame_id: str = "map", h
     return m
 
 
+def circle_marker(c: Circle, marker_id: int, ns: str, rgba, frame_id: str = "map", height: float = 0.5) -> Marker:
+    """One CYLINDER for a round footprint, standing on the ground."""
+    m = Marker(type=Marker.CYLINDER, action=Marker.ADD, ns=ns, id=marker_id)
+    m.header.frame_id = frame_id
+    m.pose.position = Point(c.cx, c.cy, height / 2.0)
+    m.pose.orientation.w = 1.0
+    m.scale.x = m.scale.y = 2.0 * c.radius
+    m.scale.z = height
+    m.color = color(rgba)
+    return m
+
+
+def outline_markers(p: Polygon, first_id: int, ns: str, rgba, frame_id: str = "map", z: float = 0.25,
+                    width: float = 0.05) -> List[Marker]:
+    """A closed LINE_STRIP per ring (outer and holes) of a polygon footprint."""
+    out = []
+    for k, ring in enumerate(p.rings()):
+        m = Marker(type=Marker.LINE_STRIP, action=Marker.ADD, ns=ns, id=first_id + k)
+        m.header.frame_id = frame_id
+        m.pose.orientation.w = 1.0
+        m.scale.x = width
+        m.color = color(rgba)
+        m.points = [Point(float(x), float(y), z) for x, y in list(ring) + [ring[0]]]
+        out.append(m)
+    return out
+
+
 def world_markers(world: World, frame_id: str = "map", prefix: str = "") -> List[Marker]:
-    """Walls (ns ``<prefix>walls``, white) and virtual obstacles (ns ``<prefix>obstacles``, yellow)."""
+    """Walls and other footprints (ns ``<prefix>walls``, white) and virtual obstacles (ns
+    ``<prefix>obstacles``, yellow)."""
     out: List[Marker] = []
     for i, b in enumerate(world.walls):
         out.append(box_marker(b, i, prefix + "walls", WHITE, frame_id))
+    for c in world.circles:
+        out.append(circle_marker(c, len(out), prefix + "walls", WHITE, frame_id))
+    for p in world.polygons:
+        out.extend(outline_markers(p, len(out), prefix + "walls", WHITE, frame_id))
     for i, b in enumerate(world.virtual):
         out.append(box_marker(b, i, prefix + "obstacles", YELLOW, frame_id))
     return out

@@ -39,7 +39,7 @@ from path_planning.planners.result import PlanResult
 from path_planning.ros import markers as mk
 from path_planning.ros.map_source import MapSource
 from path_planning.ros.move_base_server import MoveBaseServer
-from path_planning.world import WorldError, build_world, package_root
+from path_planning.world import WorldError, build_world, package_root, parse_bounds
 
 PLANNER_KEYS = ("algorithm", "iterations", "sigma", "seed", "clearance", "extraction", "smooth",
                 "neighbours", "region", "goal_bias", "goal_radius", "sample_clearance")
@@ -69,7 +69,8 @@ class PlannerNode:
         self.contacts_topic = rospy.get_param("~contacts_topic", "/sim/contacts")
 
         self.params = self._planner_params()
-        world, oset = build_world(rospy.get_param("~world", "") or None, self.obstacles)
+        world, oset = build_world(rospy.get_param("~world", "") or None, self.obstacles,
+                                  bounds=parse_bounds(rospy.get_param("~bounds", "")), warn=rospy.logwarn)
         if oset.region is not None and self.params.region is None:
             self.params = PlannerParams.from_dict({"region": list(oset.region)}, base=self.params)
         self.world = world

@@ -33,7 +33,7 @@ from tf2_msgs.msg import TFMessage
 
 from path_planning.sim.params import SimError, SimParams, resolve_paths, robots_to_list
 from path_planning.sim.robot import LEFT_JOINT, RIGHT_JOINT, Pose2D
-from path_planning.world import WorldError
+from path_planning.world import WorldError, load_world
 
 ODOM_COVARIANCE = [1e-3, 0, 0, 0, 0, 0,
                    0, 1e-3, 0, 0, 0, 0,
@@ -290,7 +290,7 @@ def main(argv=None) -> None:
     try:
         params = read_params()
         from path_planning.sim.simulator import Simulator  # pybullet loads here
-        sim = Simulator(params)
+        sim = Simulator(params, load_world(params.world, warn=rospy.logwarn))
     except (WorldError, SimError) as exc:
         rospy.logfatal("sim: %s", exc)
         sys.exit(1)

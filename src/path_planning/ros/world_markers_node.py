@@ -1,4 +1,4 @@
-"""A node that shows the planning world in Rviz: walls and a virtual obstacle set, latched.
+"""A node that shows the planning world in Rviz: its obstacle footprints and a virtual obstacle set, latched.
 
 Useful on its own (look at a world or an obstacle set without starting planners, or over a bag).
 """
@@ -10,7 +10,7 @@ import rospy
 from visualization_msgs.msg import MarkerArray
 
 from path_planning.ros.markers import marker_array, world_markers
-from path_planning.world import WorldError, build_world
+from path_planning.world import WorldError, build_world, parse_bounds
 
 
 class WorldMarkersNode:
@@ -20,12 +20,14 @@ class WorldMarkersNode:
         self.world_path = rospy.get_param("~world", "") or None
         self.obstacles = rospy.get_param("~obstacles", "none")
         self.frame_id = rospy.get_param("~frame_id", "map")
-        world, oset = build_world(self.world_path, self.obstacles)
+        world, oset = build_world(self.world_path, self.obstacles, bounds=parse_bounds(rospy.get_param("~bounds", "")),
+                                  warn=rospy.logwarn)
         self.world = world
         self.pub = rospy.Publisher("~markers", MarkerArray, queue_size=1, latch=True)
         self.pub.publish(marker_array(world_markers(world, self.frame_id), self.frame_id))
-        rospy.loginfo("world_markers: %d walls, %d virtual obstacles (set '%s') on %s",
-                      len(world.walls), len(world.virtual), oset.name, self.pub.resolved_name)
+        rospy.loginfo("world_markers: %d walls, %d round and %d other footprints, %d virtual obstacles (set '%s') on %s",
+                      len(world.walls), len(world.circles), len(world.polygons), len(world.virtual), oset.name,
+                      self.pub.resolved_name)
 
 
 def main(argv=None):
