@@ -2,7 +2,8 @@
 """rostest: both planner nodes plan and drive their robots to their goals, with no contact.
 
 Params (private): ``sim_time_limit`` (s of sim time both robots must have arrived by),
-``goal_tolerance`` (m), ``expect_markers`` (check every marker type on both robots' topics).
+``goal_tolerance`` (m), ``expect_markers`` (check every marker type on both robots' topics),
+``wall_marker`` (the walls' marker type to expect: CUBE, CYLINDER).
 """
 import json
 import time
@@ -113,7 +114,8 @@ class TwoRobotsTest(unittest.TestCase):
         arr = self.markers[robot]
         self.assertEqual(arr.markers[0].action, Marker.DELETEALL)
         kinds = {(m.ns, m.type) for m in arr.markers[1:]}
-        for ns, kind in (("walls", Marker.CUBE), (f"{robot}/nodes", Marker.SPHERE_LIST),
+        walls = getattr(Marker, rospy.get_param("~wall_marker", "CUBE"))   # CYLINDER in a world of pillars
+        for ns, kind in (("walls", walls), (f"{robot}/nodes", Marker.SPHERE_LIST),
                          (f"{robot}/edges", Marker.LINE_LIST), (f"{robot}/start", Marker.POINTS),
                          (f"{robot}/goal", Marker.POINTS), (f"{robot}/path", Marker.LINE_STRIP)):
             self.assertIn((ns, kind), kinds, f"{robot}: no {ns} marker; got {sorted(kinds)}")

@@ -42,7 +42,7 @@ def test_cmake_lists_every_script_and_rostest(root):
     assert not missing, f"add to catkin_install_python() in CMakeLists.txt: {missing}"
     tests = sorted(f for f in os.listdir(os.path.join(root, "test")) if f.endswith(".test"))
     assert tests, "no rostest files in test/"
-    missing = [t for t in tests if f"add_rostest(test/{t})" not in cmake]
+    missing = [t for t in tests if f"add_rostest(test/{t})" not in cmake and f"add_rostest(test/{t} ARGS" not in cmake]
     assert not missing, f"add add_rostest() to CMakeLists.txt for: {missing}"
 
 
