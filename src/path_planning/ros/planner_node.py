@@ -42,7 +42,7 @@ from path_planning.ros import markers as mk
 from path_planning.ros.fleet_peers import FleetPeers, fleet_robots
 from path_planning.ros.map_source import MapSource
 from path_planning.ros.move_base_server import MoveBaseServer
-from path_planning.world import WorldError, build_world, package_root
+from path_planning.world import WorldError, build_world, package_root, parse_bounds
 
 # flat private params the node reads: the shared ones and every registered planner's (routed to the chosen one)
 PLANNER_KEYS = tuple(dict.fromkeys(PlannerParams.shared_names() + [n for m in registry.modules() for n in m.Params.names()]))
@@ -76,7 +76,8 @@ class PlannerNode:
         self.contacts_topic = rospy.get_param("~contacts_topic", "/sim/contacts")
 
         self.params = self._planner_params()
-        world, oset = build_world(rospy.get_param("~world", "") or None, self.obstacles)
+        world, oset = build_world(rospy.get_param("~world", "") or None, self.obstacles,
+                                  bounds=parse_bounds(rospy.get_param("~bounds", "")), warn=rospy.logwarn)
         if oset.region is not None and self.params.region is None:
             self.params = PlannerParams.from_dict({"region": list(oset.region)}, base=self.params)
         self.world = world
