@@ -49,7 +49,7 @@ PLANNER_KEYS = tuple(dict.fromkeys(PlannerParams.shared_names() + [n for m in re
 # Every private parameter the node (and its move_base server and map source) reads: any other key is a typo.
 NODE_KEYS = ("robot", "frame_id", "robots", "priority", "obstacles", "visualize_growth", "run_id", "results_dir",
              "contacts_topic", "world", "controller", "retries", "goal", "params_file", "planner", "goal_timeout",
-             "map_source", "map_topic", "allow_unknown")
+             "map_source", "map_topic", "allow_unknown", "bounds")
 
 
 class ConfigError(ValueError):
