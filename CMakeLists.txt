@@ -55,6 +55,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/sim_motion.test)
   add_rostest(test/sim_multi.test)
   add_rostest(test/sim_sensors.test)
+  add_rostest(test/two_hosts.test)
   add_rostest(test/world_markers.test)
   # The stock TurtleBot3 worlds are third-party test data outside the package: where they are found
   # (PATH_PLANNING_SHARED, /work/shared, the repo's ../shared), their rostest runs; elsewhere it is skipped.
