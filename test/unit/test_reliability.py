@@ -133,7 +133,7 @@ def run_in_sim(sim_world, goal=(1.5, 0.0), t_max=120.0):
             if scan is not None:
                 m.layer.add_scan((g.x + ox * math.cos(g.yaw), g.y + ox * math.sin(g.yaw), g.yaw), scan,
                                  sim.lidar.angle_min, sim.lidar.increment)
-            u, w = m.tick((g.x, g.y, g.yaw), {}, dt)
+            u, w = m.tick((g.x, g.y, g.yaw), {}, dt).command
             state = sim.run(dt, {"r1": (u, w)}) if steps > 1 else sim.step({"r1": (u, w)})
             t += dt
         contacts = state.robot("r1").contact_count
