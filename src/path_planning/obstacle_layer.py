@@ -11,12 +11,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Dict, List, Mapping, Optional, Sequence, Tuple
+from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
 from path_planning.collision import BoxChecker
-from path_planning.paramspec import ParamSet, param, reject_unknown
+from path_planning.paramspec import ParamSet, param
 from path_planning.world import Box, World
 
 CLICKED_BOX_SIZE = 0.3   # m, side of a box dropped from rviz (the planners' and the simulator's)
@@ -34,11 +34,6 @@ class ObstacleLayerParams(ParamSet):
                              lo_open=True)
     hits: int = param(2, "scans that must mark a cell before it is an obstacle", "", 1, integer=True)
     clear_after: int = param(3, "scans that must see through a cell before it is dropped", "", 1, integer=True)
-
-    @classmethod
-    def from_dict(cls, d: Mapping) -> "ObstacleLayerParams":
-        reject_unknown(d, cls.names(), "obstacle_layer.")
-        return cls(**d)
 
 
 class ObstacleLayer:

@@ -94,6 +94,12 @@ class ParamSet:
     def to_dict(self) -> dict:
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
+    @classmethod
+    def from_mapping(cls, d: Mapping):
+        """From a flat dict (a node's rosparam); an unknown key is an error with a did-you-mean."""
+        reject_unknown(d, cls.names(), f"{cls.PREFIX}." if cls.PREFIX else "")
+        return cls(**d)
+
 
 def reject_unknown(data: Mapping, known, prefix: str) -> None:
     """:class:`ParamError` for the first key of ``data`` not in ``known``, with a did-you-mean."""

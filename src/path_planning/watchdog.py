@@ -9,9 +9,8 @@ from __future__ import annotations
 import enum
 import math
 from dataclasses import dataclass
-from typing import Mapping
 
-from path_planning.paramspec import ParamSet, param, reject_unknown
+from path_planning.paramspec import ParamSet, param
 
 
 @dataclass(frozen=True)
@@ -22,11 +21,6 @@ class WatchdogParams(ParamSet):
     patience: float = param(10.0, "sim time without progress before a recovery", "s", 0.0, lo_open=True)
     progress_distance: float = param(0.1, "closer to the goal that counts as progress", "m", 0.0, lo_open=True)
     recoveries: int = param(1, "replans without progress before ABORTED", "", 0, integer=True)
-
-    @classmethod
-    def from_dict(cls, d: Mapping) -> "WatchdogParams":
-        reject_unknown(d, cls.names(), "watchdog.")
-        return cls(**d)
 
 
 class Verdict(enum.Enum):

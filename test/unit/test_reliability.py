@@ -35,10 +35,10 @@ def test_watchdog_and_layer_params_are_checked():
     with pytest.raises(ValueError, match="recoveries"):
         WatchdogParams(recoveries=-1)
     with pytest.raises(ValueError, match="did you mean 'watchdog.patience'"):
-        WatchdogParams.from_dict({"patiance": 5})
+        WatchdogParams.from_mapping({"patiance": 5})
     with pytest.raises(ValueError, match="did you mean 'obstacle_layer.margin'"):
-        ObstacleLayerParams.from_dict({"margn": 0.2})
-    assert ObstacleLayerParams.from_dict({"hits": 3}).hits == 3
+        ObstacleLayerParams.from_mapping({"margn": 0.2})
+    assert ObstacleLayerParams.from_mapping({"hits": 3}).hits == 3
 
 
 # -- liveness --------------------------------------------------------------------------------------

@@ -95,8 +95,8 @@ class PlannerNode:
         except ValueError as exc:
             raise ConfigError(f"~controller: {exc}") from None
         try:
-            watchdog = WatchdogParams.from_dict(rospy.get_param("~watchdog", {}) or {})
-            layer = ObstacleLayerParams.from_dict(rospy.get_param("~obstacle_layer", {}) or {})
+            watchdog = WatchdogParams.from_mapping(rospy.get_param("~watchdog", {}) or {})
+            layer = ObstacleLayerParams.from_mapping(rospy.get_param("~obstacle_layer", {}) or {})
         except (ValueError, TypeError) as exc:
             raise ConfigError(str(exc)) from None
         self.mission = Mission(self.robot, world, self.params, priority=self.priority,
