@@ -14,6 +14,7 @@ catkin_add_env_hooks(50.${PROJECT_NAME}_venv SHELLS sh DIRECTORY ${CMAKE_CURRENT
 # Every executable in scripts/ (test/unit/test_package.py checks that none is missing).
 catkin_install_python(PROGRAMS
   scripts/explorer
+  scripts/frontier_explorer
   scripts/map_saver
   scripts/map_server
   scripts/mapper
@@ -44,6 +45,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/mapping.test)
   add_rostest(test/move_base.test)
   add_rostest(test/prueba1_prm.test)
+  add_rostest(test/real_robot.test)
   add_rostest(test/prueba1_rrt.test)
   add_rostest(test/sim_bad_input.test)
   add_rostest(test/sim_clock.test)

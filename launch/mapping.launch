@@ -1,39 +1,98 @@
 <launch>
-  <!-- The thesis's gmapping step (ejecutar_gmapping): the simulator, the mapper fusing both robots'
-       lasers with scan-to-map pose correction, and the explorer that drives r1 and r2 along their
-       routes until the mapped area stops growing, then saves the map (map_saver format) and ends
-       the launch. Watch it with rviz:=true (the /map display and both robots). -->
+  <!-- The thesis's gmapping step (ejecutar_gmapping) for any world: the simulator, the mapper fusing
+       the robots' lasers with scan-to-map pose correction, one planner node per robot serving
+       move_base on the growing map (unknown cells allowed), and the frontier explorer sending them
+       MoveBase goals until no frontier is left; then the map is saved (map_saver format) and the
+       launch ends. explore:=routes drives mundo.world's fixed waypoint routes instead (the earlier
+       explorer, until the map stops growing). Watch it with rviz:=true (/map and both robots). -->
+  <arg name="world" default="$(find path_planning)/worlds/mundo.world" doc="Gazebo SDF world to map"/>
+  <arg name="explore" default="frontiers" doc="frontiers (any world) | routes (mundo.world's waypoint routes)"/>
+  <arg name="robots" default="[r1, r2]" doc="the robots that explore and map: [r1, r2] or [r1] (r2 is then parked at r2_x, r2_y)"/>
+  <arg name="r1_x" default="0.0" doc="r1 spawn x, m"/>
+  <arg name="r1_y" default="0.0" doc="r1 spawn y, m"/>
+  <arg name="r1_yaw" default="0.0" doc="r1 spawn heading, rad"/>
+  <arg name="r2_x" default="2.11" doc="r2 spawn x, m"/>
+  <arg name="r2_y" default="2.44" doc="r2 spawn y, m"/>
+  <arg name="r2_yaw" default="0.0" doc="r2 spawn heading, rad"/>
   <arg name="map_file" default="$(find path_planning)/maps/mapa"
        doc="where the explorer saves the map at the end (mapname: writes MAPNAME.pgm + MAPNAME.yaml); empty: do not save"/>
-  <arg name="correct" default="true" doc="scan-to-map pose correction (false: insert scans at the raw odometry pose)"/>
+  <arg name="ground_truth" default="false" doc="map at the simulator's true poses (tf map -> scan), no correction: mapping with known poses"/>
+  <arg name="correct" default="$(eval not ground_truth)" doc="scan-to-map pose correction (false: insert scans at the raw odometry pose)"/>
   <arg name="odom_noise" default="0.0" doc="simulator odometry noise: std of the relative error of each wheel increment, e.g. 0.05"/>
   <arg name="rtf" default="1.0" doc="simulator real-time factor; 0 = as fast as possible"/>
   <arg name="seed" default="0" doc="simulator noise seed"/>
   <arg name="map_update_interval" default="2.0" doc="s of sim time between /map publications"/>
-  <arg name="growth_window" default="30.0" doc="s: exploration ends when the map grew less than min_growth over this window"/>
-  <arg name="min_growth" default="0.5" doc="m² (see growth_window)"/>
-  <arg name="max_time" default="600.0" doc="s of sim time after which exploration ends regardless"/>
-  <arg name="publish_tf" default="true"
+  <arg name="max_time" default="1800.0" doc="s of sim time after which exploration ends regardless"/>
+  <arg name="publish_tf" default="$(eval not ground_truth)"
        doc="the mapper publishes the corrected map -> rX/odom (the simulator's perfect one is then off); false: the simulator's ground truth"/>
+  <arg name="algorithm" default="rrt" doc="the planners' algorithm (rrt | prm)"/>
+  <arg name="potential_scale" default="3.0" doc="frontier cost = potential_scale * distance - gain_scale * size (explore_lite)"/>
+  <arg name="gain_scale" default="1.0" doc="see potential_scale"/>
+  <arg name="min_frontier_size" default="0.5" doc="m: smaller frontiers are ignored"/>
+  <arg name="progress_timeout" default="30.0" doc="s of sim time without getting closer to a goal before it is blacklisted"/>
+  <arg name="region" default="[-6.0, 6.0, -6.0, 6.0]" doc="explore only inside [x_min, x_max, y_min, y_max] (the planners' bounds)"/>
+  <arg name="growth_window" default="30.0" doc="explore:=routes: s; ends when the map grew less than min_growth over this window"/>
+  <arg name="min_growth" default="0.5" doc="explore:=routes: m² (see growth_window)"/>
+  <arg name="missing_ray_length" default="3.5" doc="m: with explore:=frontiers a beam that returned nothing clears this far (the LDS-01's range), so open space gets known"/>
   <arg name="rviz" default="false" doc="start rviz showing /map"/>
+  <arg name="frontiers" value="$(eval explore == 'frontiers')"/>
 
   <include file="$(find path_planning)/launch/sim.launch">
+    <arg name="world" value="$(arg world)"/>
     <arg name="rtf" value="$(arg rtf)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="odom_noise" value="$(arg odom_noise)"/>
     <arg name="serve_map" value="false"/>
     <arg name="map_tf" value="$(eval not publish_tf)"/>
+    <arg name="r1_x" value="$(arg r1_x)"/>
+    <arg name="r1_y" value="$(arg r1_y)"/>
+    <arg name="r1_yaw" value="$(arg r1_yaw)"/>
+    <arg name="r2_x" value="$(arg r2_x)"/>
+    <arg name="r2_y" value="$(arg r2_y)"/>
+    <arg name="r2_yaw" value="$(arg r2_yaw)"/>
   </include>
 
   <node pkg="path_planning" type="mapper" name="mapper" output="screen">
-    <rosparam param="robots">[r1, r2]</rosparam>
+    <rosparam param="robots" subst_value="true">$(arg robots)</rosparam>
     <param name="correct" value="$(arg correct)"/>
     <param name="publish_tf" value="$(arg publish_tf)"/>
+    <param name="pose_frame" value="$(eval 'map' if ground_truth else 'odom')"/>
+    <param name="missing_data_ray_length" value="$(eval arg('missing_ray_length') if arg('frontiers') else 0.0)"/>
     <param name="map_update_interval" value="$(arg map_update_interval)"/>
   </node>
 
-  <node pkg="path_planning" type="explorer" name="explorer" output="screen" required="true">
-    <rosparam param="robots">[r1, r2]</rosparam>
+  <group if="$(arg frontiers)">
+    <include file="$(find path_planning)/launch/includes/planner.launch.xml">
+      <arg name="robot" value="r1"/>
+      <arg name="algorithm" value="$(arg algorithm)"/>
+      <arg name="obstacles" value="none"/>
+      <arg name="map_source" value="map"/>
+      <arg name="allow_unknown" value="true"/>
+      <arg name="run_id" value="mapping"/>
+    </include>
+    <include if="$(eval 'r2' in robots)" file="$(find path_planning)/launch/includes/planner.launch.xml">
+      <arg name="robot" value="r2"/>
+      <arg name="algorithm" value="$(arg algorithm)"/>
+      <arg name="obstacles" value="none"/>
+      <arg name="seed" value="2"/>
+      <arg name="map_source" value="map"/>
+      <arg name="allow_unknown" value="true"/>
+      <arg name="run_id" value="mapping"/>
+    </include>
+    <node pkg="path_planning" type="frontier_explorer" name="explorer" output="screen" required="true">
+      <rosparam param="robots" subst_value="true">$(arg robots)</rosparam>
+      <rosparam param="region" subst_value="true">$(arg region)</rosparam>
+      <param name="map_file" value="$(arg map_file)"/>
+      <param name="max_time" value="$(arg max_time)"/>
+      <param name="potential_scale" value="$(arg potential_scale)"/>
+      <param name="gain_scale" value="$(arg gain_scale)"/>
+      <param name="min_frontier_size" value="$(arg min_frontier_size)"/>
+      <param name="progress_timeout" value="$(arg progress_timeout)"/>
+    </node>
+  </group>
+
+  <node unless="$(arg frontiers)" pkg="path_planning" type="explorer" name="explorer" output="screen" required="true">
+    <rosparam param="robots" subst_value="true">$(arg robots)</rosparam>
     <param name="map_file" value="$(arg map_file)"/>
     <param name="growth_window" value="$(arg growth_window)"/>
     <param name="min_growth" value="$(arg min_growth)"/>

@@ -128,16 +128,21 @@ class LogOddsGrid:
         self.scans = 0
 
     def insert_scan(self, pose: Sequence[float], ranges: np.ndarray, angles: np.ndarray,
-                    range_min: float = 0.0, range_max: float = math.inf) -> int:
+                    range_min: float = 0.0, range_max: float = math.inf, missing_ray_length: float = 0.0) -> int:
         """Insert one scan taken by a scanner at ``pose`` (x, y, yaw in the map). Returns the hit count.
 
         Beams with ``inf`` (or NaN, or below ``range_min``) are ignored; a finite reading at or
-        beyond ``range_max`` clears the cells up to it but marks no hit.
+        beyond ``range_max`` clears the cells up to it but marks no hit. With ``missing_ray_length``
+        > 0 an ``inf`` beam (nothing returned) clears that far, without a hit (cartographer's
+        missing_data_ray_length): open space becomes known, not only space in front of walls.
         """
         ranges = np.asarray(ranges, dtype=float)
         angles = np.asarray(angles, dtype=float)
         if ranges.shape != angles.shape:
             raise ValueError(f"{ranges.size} ranges but {angles.size} beam angles")
+        missing = np.isposinf(ranges) & (missing_ray_length > 0)
+        if missing.any():
+            ranges = np.where(missing, min(missing_ray_length, range_max), ranges)
         use = np.isfinite(ranges) & (ranges >= range_min)
         if not use.any():
             self.scans += 1
@@ -145,7 +150,7 @@ class LogOddsGrid:
         r = ranges[use]
         ends = beam_endpoints(pose, r, angles[use])
         free_cells, _ = trace_rays(self.spec, pose[:2], ends)
-        hit = r < range_max
+        hit = (r < range_max) & ~missing[use]
         hit_cells = np.floor(self.spec.to_cells(ends[hit])).astype(np.int64)
         sector = direction_bin(pose[2] + angles[use][hit])
         inside = self.spec.inside(hit_cells[:, 0], hit_cells[:, 1])

@@ -44,6 +44,7 @@ class MapperConfig:
     correct: bool = True             # scan-to-map pose correction on/off
     robot_radius: float = 0.20       # m: beams ending this close to another robot are dropped
     min_scans_before_matching: int = 3  # per robot: the first scans build the map they match against
+    missing_ray_length: float = 0.0  # m: a beam that returned nothing clears this far (0: it changes nothing)
     grid: GridSpec = GridSpec()
     model: SensorModel = SensorModel()
     matcher: MatcherConfig = MatcherConfig()
@@ -108,7 +109,8 @@ class MultiRobotMapper:
             if result:
                 pose = result.pose
                 t.accepted += 1
-        self.grid.insert_scan(compose(pose, t.scan_offset), ranges, angles, range_min, range_max)
+        self.grid.insert_scan(compose(pose, t.scan_offset), ranges, angles, range_min, range_max,
+                              self.config.missing_ray_length)
         t.pose, t.last_odom = pose, odom_pose
         t.map_to_odom = compose(pose, inverse(odom_pose))
         t.scans += 1
@@ -124,7 +126,7 @@ class MultiRobotMapper:
             ey = sy + ranges * np.sin(syaw + angles)
             for ox, oy, _ in others:
                 near = np.hypot(ex - ox, ey - oy) < self.config.robot_radius
-                ranges[near] = np.inf  # as if nothing returned: no hit, no clearing
+                ranges[near] = np.nan  # dropped: no hit, no clearing (not even as a missing ray)
         return ranges
 
     def _track(self, name: str) -> RobotTrack:

@@ -82,15 +82,22 @@ class ExplorerNode:
         if self.map_file:
             with self.lock:
                 grid = from_msg(self.map_msg)
-            folder, name = os.path.split(os.path.abspath(self.map_file))
-            try:
-                os.chdir(folder)  # as `cd maps && map_saver -f mapa`: the YAML names the image relatively
-                pgm, yml = save_map(grid, name)
-                pgm, yml = os.path.join(folder, pgm), os.path.join(folder, yml)
-                rospy.loginfo("explorer: map saved to %s and %s", pgm, yml)
-            except (MapError, OSError) as exc:
-                rospy.logerr("explorer: cannot save the map to %s: %s", self.map_file, exc)
+            save_map_file(grid, self.map_file, "explorer")
         rospy.signal_shutdown("exploration finished")
+
+
+def save_map_file(grid, map_file: str, who: str) -> bool:
+    """Save ``grid`` as MAPNAME.pgm + MAPNAME.yaml (map_saver format), the YAML naming the image
+    relatively (as ``cd maps && map_saver -f mapa``); logs where it went or why not."""
+    folder, name = os.path.split(os.path.abspath(map_file))
+    try:
+        os.chdir(folder)
+        pgm, yml = save_map(grid, name)
+    except (MapError, OSError) as exc:
+        rospy.logerr("%s: cannot save the map to %s: %s", who, map_file, exc)
+        return False
+    rospy.loginfo("%s: map saved to %s and %s", who, os.path.join(folder, pgm), os.path.join(folder, yml))
+    return True
 
 
 def main(argv=None):

@@ -3,7 +3,10 @@
 ``<topic>_updates`` patches) or ``both`` (the grid plus the virtual obstacles). ``~allow_unknown``
 lets plans cross unknown cells (exploration). Every new map is inflated by the planner's clearance
 (:mod:`path_planning.navmap`); when it blocks the path being driven, the robot replans from where it
-is, and stops if there is no way left.
+is, and stops if there is no way left. ``~replan_slack`` (m, default 0.1): the path counts as
+blocked only where it passes within clearance − slack of the new map's obstacles (as a costmap's
+lethal core inside its inflation): walls appearing a cell off do not make the robot replan at every
+map.
 """
 from __future__ import annotations
 
@@ -30,6 +33,9 @@ class MapSource:
             raise ParamError(f"~map_source={self.source!r} must be one of {', '.join(MAP_SOURCES)}")
         self.allow_unknown = bool(rospy.get_param("~allow_unknown", False))
         self.topic = rospy.resolve_name(str(rospy.get_param("~map_topic", "/map")))
+        self.slack = float(rospy.get_param("~replan_slack", 0.1))
+        if not 0 <= self.slack < node.params.clearance:
+            raise ParamError(f"~replan_slack={self.slack} must be in [0, clearance {node.params.clearance})")
         self._lock = threading.Lock()
         self.grid = None
         self._pending = None
@@ -100,7 +106,7 @@ class MapSource:
         if pose is None or m.state != State.DRIVING or m.goal is None:
             return
         rest = m.remaining(pose)
-        k = first_blocked(checker, rest)
+        k = first_blocked(checker.with_clearance(checker.clearance - self.slack) if self.slack else checker, rest)
         if k is None:
             return
         rospy.logwarn("%s: the new map blocks the path at (%.2f, %.2f): replanning to (%.2f, %.2f)",

@@ -4,6 +4,9 @@ Subscribes ``/<robot>/scan`` for every robot of ``~robots``; the scan's odometry
 (``<robot>/odom → <scan frame>`` at the scan's stamp). Publishes latched ``/map`` and
 ``/map_metadata`` at most every ``~map_update_interval`` s, ``/<robot>/mapped_pose`` (the corrected
 base pose, per scan) and, with ``~publish_tf``, the corrected ``map → <robot>/odom`` at 20 Hz.
+``~pose_frame`` map takes each scan's pose from tf ``map → scan`` (the simulator's ground truth) in
+place of odometry: mapping with known poses. ``~missing_data_ray_length`` (m, default 0): a beam
+that returned nothing clears that far (open space becomes known; exploration needs it).
 """
 from __future__ import annotations
 
@@ -46,11 +49,18 @@ class MapperNode:
         self.publish_tf = bool(rospy.get_param("~publish_tf", True))
         self.interval = float(rospy.get_param("~map_update_interval", 2.0))
         correct = bool(rospy.get_param("~correct", True))
+        self.pose_frame = str(rospy.get_param("~pose_frame", "odom"))
+        if self.pose_frame not in ("odom", "map"):
+            raise ValueError(f"~pose_frame must be odom (wheel odometry) or map (the simulator's ground truth), "
+                             f"got {self.pose_frame!r}")
         if not self.robots or not all(isinstance(r, str) and r for r in self.robots):
             raise ValueError(f"~robots must be a non-empty list of robot names, got {self.robots!r}")
         if not self.interval > 0:
             raise ValueError(f"~map_update_interval must be > 0 s, got {self.interval}")
-        self.mapper = MultiRobotMapper(MapperConfig(correct=correct))
+        missing = float(rospy.get_param("~missing_data_ray_length", 0.0))
+        if not (math.isfinite(missing) and missing >= 0):
+            raise ValueError(f"~missing_data_ray_length must be a finite number >= 0 m, got {missing}")
+        self.mapper = MultiRobotMapper(MapperConfig(correct=correct, missing_ray_length=missing))
         self.lock = threading.Lock()
         self.buffer = tf2_ros.Buffer(rospy.Duration(10.0))
         self.listener = tf2_ros.TransformListener(self.buffer)
@@ -71,7 +81,7 @@ class MapperNode:
                       "publishing" if self.publish_tf else "not publishing")
 
     def on_scan(self, scan: LaserScan, robot: str) -> None:
-        odom_frame = f"{robot}/odom"
+        odom_frame = f"{robot}/odom" if self.pose_frame == "odom" else self.map_frame
         try:
             odom_scan = self.buffer.lookup_transform(odom_frame, scan.header.frame_id, scan.header.stamp,
                                                      rospy.Duration(0.5))

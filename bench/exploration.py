@@ -1,0 +1,164 @@
+#!/usr/bin/python3
+"""Exploration benchmark: ``mapping.launch`` (simulator, mapper, planner nodes serving move_base,
+frontier explorer; no routes) from the default spawns, with one robot and with two, with the
+simulator's true poses and with odometry noise plus the mapper's pose correction; prints per run
+the sim time to finish, F1 of the saved map against the true walls and the explored share of the
+free area reachable from the spawns.
+
+    python3 bench/exploration.py [--worlds mundo] [--noise 0.05] [--png /tmp/explore] [--parallel 2]
+
+Explored share: among the map's cells inside the exploration region whose centre is outside every
+wall and 8-connected through such cells to a spawn (the reachable free area), the fraction the
+saved map knows (free or occupied). Needs ``source env.sh`` (roslaunch); each run gets its own
+master port.
+"""
+import argparse
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+from scipy.ndimage import label
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
+sys.path.insert(0, os.path.join(ROOT, "src"))
+
+from path_planning.mapio import load_map  # noqa: E402
+from path_planning.mapping.metrics import map_quality, wall_raster  # noqa: E402
+from path_planning.world import load_world  # noqa: E402
+
+
+def shared_dir():
+    for cand in (os.environ.get("PATH_PLANNING_SHARED"), "/work/shared", os.path.join(ROOT, "..", "shared")):
+        if cand and os.path.isdir(cand):
+            return cand
+    return None
+
+
+def worlds():
+    """name -> (world file, spawns {robot: (x, y)}, region)."""
+    out = {"mundo": (os.path.join(ROOT, "worlds", "mundo.world"), {"r1": (0.0, 0.0), "r2": (2.11, 2.44)},
+                     (-6.0, 6.0, -6.0, 6.0))}
+    sh = shared_dir()
+    if sh:
+        # turtlebot3_gazebo's turtlebot3_world.launch spawns at (-2.0, -0.5); r2 beside it
+        out["turtlebot3_world"] = (os.path.join(sh, "testdata", "turtlebot3", "worlds", "turtlebot3_world.world"),
+                                   {"r1": (-2.0, -0.5), "r2": (-2.0, 0.5)}, (-3.0, 3.0, -3.0, 3.0))
+    return out
+
+
+def reachable_free(world, grid, spawns, region):
+    """bool mask of the grid cells a robot's laser could ever make known: outside every wall,
+    inside the region, 8-connected to a spawn."""
+    walls = wall_raster(world, grid)
+    res, (ox, oy) = grid.resolution, grid.origin[:2]
+    xs = ox + res * (np.arange(grid.width) + 0.5)
+    ys = oy + res * (np.arange(grid.height) + 0.5)
+    inside = ((ys >= region[2]) & (ys <= region[3]))[:, None] & ((xs >= region[0]) & (xs <= region[1]))[None, :]
+    lab, _ = label(~walls & inside, structure=np.ones((3, 3), dtype=int))
+    keep = {lab[int((y - oy) / res), int((x - ox) / res)] for x, y in spawns.values()} - {0}
+    return np.isin(lab, list(keep))
+
+
+def run(name, wfile, spawns, region, robots, noise, port, out_prefix, max_time):
+    mapname = f"{out_prefix}_{name}_{len(robots)}r_{'noise' if noise else 'truth'}"
+    args = ["roslaunch", "-p", str(port), "path_planning", "mapping.launch", f"world:={wfile}", "rtf:=0",
+            f"robots:=[{', '.join(robots)}]", f"map_file:={mapname}", f"max_time:={max_time}",
+            f"region:=[{', '.join(str(v) for v in region)}]"]
+    for r, (x, y) in spawns.items():
+        args += [f"{r}_x:={x}", f"{r}_y:={y}"]
+    if len(robots) == 1:   # the second robot stays parked out of the way, outside the map
+        args += ["r2_x:=30.0", "r2_y:=30.0"]
+    args += [f"odom_noise:={noise}", "seed:=1"] if noise else ["ground_truth:=true"]
+    env = dict(os.environ, ROS_HOME=tempfile.mkdtemp(prefix="explore_ros_"))
+    t0 = time.time()
+    p = subprocess.run(args, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                       timeout=3600)
+    wall = time.time() - t0
+    m = re.search(r"exploration finished after (\d+) s of sim time", p.stdout)
+    sim = float(m.group(1)) if m else float("nan")
+    maxed = "~max_time" in p.stdout
+    with open(mapname + ".log", "w") as f:
+        f.write(p.stdout)
+    return mapname, sim, wall, maxed, p.stdout.count("blacklisted")
+
+
+def render(grid, world, path, title, spawns):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    d = grid.data
+    img = np.where(d < 0, 0.75, np.where(d >= 65, 0.0, 1.0))
+    x0, y0 = grid.origin[:2]
+    ext = (x0, x0 + grid.width * grid.resolution, y0, y0 + grid.height * grid.resolution)
+    fig, ax = plt.subplots(figsize=(7, 7))
+    ax.imshow(img, origin="lower", cmap="gray", vmin=0, vmax=1, extent=ext, interpolation="nearest")
+    for b in world.walls:
+        c = b.corners()
+        ax.plot(np.r_[c[:, 0], c[0, 0]], np.r_[c[:, 1], c[0, 1]], "r-", lw=0.6)
+    for x, y in spawns.values():
+        ax.plot(x, y, "go", ms=5)
+    b = world.bounds
+    ax.set_xlim(max(b[0], -6.5), min(b[1], 6.5))
+    ax.set_ylim(max(b[2], -6.5), min(b[3], 6.5))
+    ax.set_title(title, fontsize=9)
+    fig.savefig(path, dpi=100, bbox_inches="tight")
+    plt.close(fig)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--worlds", default="mundo,turtlebot3_world", help="comma-separated: mundo, turtlebot3_world")
+    p.add_argument("--noise", type=float, default=0.05, help="odom_noise of the noisy runs")
+    p.add_argument("--max-time", type=float, default=1500.0, help="s of sim time per run")
+    p.add_argument("--parallel", type=int, default=1, help="runs at once (sim time is what is measured)")
+    p.add_argument("--png", default="", help="write PREFIX_<world>_<robots>r_<poses>.png renderings")
+    p.add_argument("--out", default=os.path.join(tempfile.gettempdir(), "exploration_bench"),
+                   help="prefix of the saved maps and logs")
+    a = p.parse_args()
+    known = worlds()
+    jobs = []
+    for name in a.worlds.split(","):
+        if name not in known:
+            print(f"skipping {name}: not available (shared testdata missing?)")
+            continue
+        wfile, spawns, region = known[name]
+        for noise in (0.0, a.noise):
+            for robots in (["r1"], ["r1", "r2"]):
+                jobs.append((name, wfile, {r: spawns[r] for r in robots}, region, robots, noise))
+    os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
+    with ThreadPoolExecutor(max_workers=max(1, a.parallel)) as pool:
+        futures = [pool.submit(run, n, w, s, rg, rb, nz, 11600 + k, a.out, a.max_time)
+                   for k, (n, w, s, rg, rb, nz) in enumerate(jobs)]
+        results = [f.result() for f in futures]
+    print(f"exploration: frontiers (explore_lite rules), no routes; F1 against the true walls (1 cell), "
+          f"explored = known share of the free area reachable from the spawns; noise runs: odom_noise {a.noise} "
+          f"with scan-to-map correction")
+    print(f"{'world':<17} {'robots':>6} {'poses':<16} {'sim s':>7} {'wall s':>7} {'F1':>6} {'prec':>6} "
+          f"{'recall':>6} {'explored':>8} {'blacklist':>9}")
+    for (name, wfile, spawns, region, robots, noise), (mapname, sim, wall, maxed, black) in zip(jobs, results):
+        world = load_world(wfile)
+        try:
+            grid = load_map(mapname + ".yaml")
+        except Exception as exc:  # noqa: BLE001  (a run that saved nothing is reported, not fatal)
+            print(f"{name:<17} {len(robots):>6} {'noise+correct' if noise else 'ground truth':<16} no map: {exc}")
+            continue
+        q = map_quality(grid, world)
+        ref = reachable_free(world, grid, spawns, region)
+        explored = float((ref & (grid.data >= 0)).sum()) / max(int(ref.sum()), 1)
+        poses = "noise+correct" if noise else "ground truth"
+        print(f"{name:<17} {len(robots):>6} {poses:<16} {sim:7.0f} {wall:7.0f} {q.f1:6.3f} {q.precision:6.3f} "
+              f"{q.recall:6.3f} {100 * explored:7.1f}% {black:>9}" + ("  (max_time reached)" if maxed else ""))
+        if a.png:
+            render(grid, world, f"{a.png}_{name}_{len(robots)}r_{'noise' if noise else 'truth'}.png",
+                   f"{name}, {len(robots)} robot(s), {poses}: {sim:.0f} s sim, F1 {q.f1:.3f}, "
+                   f"explored {100 * explored:.1f}%", spawns)
+
+
+if __name__ == "__main__":
+    main()

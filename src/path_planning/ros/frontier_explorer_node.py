@@ -1,0 +1,233 @@
+"""Frontier exploration of any world, explore_lite's way, for every robot of ``~robots`` on one
+shared map (``~map_topic``, the mapper's ``/map``).
+
+Every ``1/~planner_frequency`` s of sim time: the frontiers of the map as seen from the robots (tf
+``map → <robot>/base_footprint``, :mod:`path_planning.mapping.frontiers`); a robot without a goal
+gets the cheapest frontier no other robot is heading for, sent as a MoveBase goal to
+``/<robot>/move_base`` (the explorer is an actionlib client like any other). A goal is blacklisted
+when move_base aborts it, when the robot gets no closer to it for ``~progress_timeout`` s, or once
+reached (a frontier left where a robot stood cannot be seen from there); a robot whose frontier got
+explored on the way is sent to the next one. When no frontier is left
+(on two successive maps), the robots stop, the map is saved to ``~map_file`` (map_saver format)
+and the node exits; after ``~max_time`` s it stops regardless, saying what was left.
+
+Frontier parameters (private, all optional): ``~potential_scale``, ``~gain_scale``,
+``~min_frontier_size``, ``~clearance``, ``~goal_reach``, ``~separation``, ``~blacklist_radius``,
+``~region`` ([x_min, x_max, y_min, y_max]); an unknown private parameter is an error.
+"""
+from __future__ import annotations
+
+import difflib
+import math
+import sys
+import threading
+import time
+from dataclasses import dataclass, fields
+from typing import List, Optional
+
+import actionlib
+import rospy
+import tf2_ros
+from actionlib_msgs.msg import GoalStatus
+from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
+from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
+
+from path_planning.mapping.frontiers import FrontierMap, FrontierParams, assign, frontier_near, open_frontiers
+from path_planning.ros.explorer_node import save_map_file
+from path_planning.ros.map_msgs import from_msg
+
+NODE_KEYS = {"robots", "map_topic", "map_file", "planner_frequency", "progress_timeout", "max_time", "frame_id"}
+FRONTIER_KEYS = {f.name for f in fields(FrontierParams)}
+ENDED = {GoalStatus.ABORTED: "aborted", GoalStatus.REJECTED: "rejected", GoalStatus.LOST: "lost"}
+
+
+@dataclass
+class Robot:
+    name: str
+    client: actionlib.SimpleActionClient
+    goal: Optional[tuple] = None
+    best: float = math.inf          # closest it got to the goal, m
+    last_progress: float = 0.0      # sim time of the last 0.1 m of progress
+    goals: int = 0
+
+
+def read_params():
+    raw = dict(rospy.get_param("~", {}))
+    unknown = sorted(set(raw) - NODE_KEYS - FRONTIER_KEYS)
+    if unknown:
+        hints = [f"~{k}" + (f" (did you mean ~{m[0]}?)" if (m := difflib.get_close_matches(k, NODE_KEYS | FRONTIER_KEYS, 1))
+                            else "") for k in unknown]
+        raise ValueError(f"unknown parameter(s) {', '.join(hints)}")
+    fp = {k: raw[k] for k in FRONTIER_KEYS if k in raw}
+    if "region" in fp:
+        fp["region"] = tuple(float(v) for v in fp["region"]) if fp["region"] not in (None, "", []) else None
+    return raw, FrontierParams(**fp)
+
+
+class FrontierExplorerNode:
+    def __init__(self):
+        raw, self.params = read_params()
+        names = list(raw.get("robots", ["r1", "r2"]))
+        if not names or not all(isinstance(r, str) and r for r in names):
+            raise ValueError(f"~robots must be a non-empty list of robot names, got {names!r}")
+        self.frame = str(raw.get("frame_id", "map"))
+        self.map_file = str(raw.get("map_file", ""))
+        self.period = 1.0 / float(raw.get("planner_frequency", 1.0))
+        self.progress_timeout = float(raw.get("progress_timeout", 30.0))
+        self.max_time = float(raw.get("max_time", 1800.0))
+        if not (self.period > 0 and self.progress_timeout > 0 and self.max_time > 0):
+            raise ValueError("~planner_frequency, ~progress_timeout and ~max_time must be > 0")
+        self.tf = tf2_ros.Buffer(rospy.Duration(10.0))
+        self.listener = tf2_ros.TransformListener(self.tf)
+        self.lock = threading.Lock()
+        self.map_msg = None
+        self.blacklist: List[tuple] = []
+        self.empty_since = None          # stamp of the first map with no frontier left
+        self.done = False
+        self.start = None
+        rospy.Subscriber(str(raw.get("map_topic", "/map")), OccupancyGridMsg, self.on_map, queue_size=1,
+                         buff_size=1 << 24)
+        self.robots = {}
+        for r in names:
+            c = actionlib.SimpleActionClient(f"/{r}/move_base", MoveBaseAction)
+            rospy.loginfo("explorer: waiting for /%s/move_base", r)
+            deadline = time.time() + 120.0
+            while not c.wait_for_server(rospy.Duration(1.0)):
+                if rospy.is_shutdown() or time.time() > deadline:
+                    raise RuntimeError(f"explorer: no move_base action server at /{r}/move_base "
+                                       f"(start the planner nodes: planner.launch.xml)")
+            self.robots[r] = Robot(r, c)
+        rospy.loginfo("explorer: exploring with %s, %s", ", ".join(names), self.params)
+        self.timer = rospy.Timer(rospy.Duration(self.period), self.cycle)
+
+    def on_map(self, msg: OccupancyGridMsg) -> None:
+        with self.lock:
+            self.map_msg = msg
+
+    def pose(self, r: str):
+        try:
+            t = self.tf.lookup_transform(self.frame, f"{r}/base_footprint", rospy.Time(0))
+        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
+            return None
+        return t.transform.translation.x, t.transform.translation.y
+
+    # -- the cycle -----------------------------------------------------------------------------------
+    def cycle(self, _event) -> None:
+        if self.done:
+            return
+        with self.lock:
+            msg = self.map_msg
+        now = rospy.get_time()
+        if msg is None:
+            return
+        if self.start is None:
+            self.start = now
+        poses = {r: self.pose(r) for r in self.robots}
+        missing = [r for r, p in poses.items() if p is None]
+        if missing:
+            rospy.logwarn_throttle(10, f"explorer: no pose of {', '.join(missing)} ({self.frame} -> "
+                                       f"<robot>/base_footprint): waiting")
+            return
+        fmap = FrontierMap(from_msg(msg), poses, self.params)
+        retarget = self._follow_up(fmap, poses, now)
+        needing = [r for r, s in self.robots.items() if s.goal is None]
+        kept = {r: s.goal for r, s in self.robots.items() if s.goal is not None}
+        got = assign(fmap, needing, kept, self.blacklist, self.params)
+        for r, f in got.items():
+            self._send(self.robots[r], f, now)
+        for r in needing:
+            if r not in got:
+                why = ("it stands on no free cell of the map (none within 0.5 m)" if fmap.start_cells.get(r) is None
+                       else "no open frontier is reachable from it or left for it")
+                rospy.loginfo_throttle(10, f"explorer: {r} has no frontier: {why}")
+        for r in retarget:
+            if self.robots[r].goal is None:
+                self.robots[r].client.cancel_goal()     # its frontier is explored and none is left for it
+        if now - self.start > self.max_time:
+            left = open_frontiers(fmap, self.blacklist, self.params)
+            rospy.logwarn("explorer: ~max_time %.0f s reached with %d frontiers left: stopping", self.max_time, len(left))
+            self.finish(fmap)
+            return
+        busy = any(s.goal is not None for s in self.robots.values())
+        if busy or open_frontiers(fmap, self.blacklist, self.params):
+            self.empty_since = None
+        elif self.empty_since is None:
+            self.empty_since = msg.header.stamp
+        elif msg.header.stamp > self.empty_since:
+            self.finish(fmap)
+
+    def _follow_up(self, fmap: FrontierMap, poses, now: float) -> List[str]:
+        """End, blacklist or keep each robot's goal. Returns the robots whose frontier got explored."""
+        retarget = []
+        for r, s in self.robots.items():
+            if s.goal is None:
+                continue
+            state = s.client.get_state()
+            if state == GoalStatus.SUCCEEDED:
+                # a frontier still there once the robot stood at its goal cannot be seen from there
+                rospy.loginfo("explorer: %s reached (%.2f, %.2f)", r, *s.goal)
+                self.blacklist.append(s.goal)
+                s.goal = None
+            elif state in ENDED:
+                rospy.logwarn("explorer: %s's goal (%.2f, %.2f) %s (%s): blacklisted", r, *s.goal, ENDED[state],
+                              s.client.get_goal_status_text())
+                self.blacklist.append(s.goal)
+                s.goal = None
+            elif state in (GoalStatus.PREEMPTED, GoalStatus.RECALLED):
+                rospy.logwarn("explorer: %s's goal (%.2f, %.2f) was preempted by another client", r, *s.goal)
+                s.goal = None
+            else:
+                d = math.hypot(poses[r][0] - s.goal[0], poses[r][1] - s.goal[1])
+                if d < s.best - 0.1:
+                    s.best, s.last_progress = d, now
+                elif now - s.last_progress > self.progress_timeout:
+                    rospy.logwarn("explorer: %s made no progress to (%.2f, %.2f) for %.0f s: blacklisted",
+                                  r, *s.goal, self.progress_timeout)
+                    s.client.cancel_goal()
+                    self.blacklist.append(s.goal)
+                    s.goal = None
+                elif frontier_near(fmap, s.goal, max(self.params.goal_reach, 0.5)) is None:
+                    rospy.loginfo("explorer: %s's frontier at (%.2f, %.2f) is explored: next one", r, *s.goal)
+                    s.goal = None
+                    retarget.append(r)
+        return retarget
+
+    def _send(self, s: Robot, f, now: float) -> None:
+        g = MoveBaseGoal()
+        g.target_pose.header.frame_id = self.frame
+        g.target_pose.header.stamp = rospy.Time.now()
+        g.target_pose.pose.position.x, g.target_pose.pose.position.y = f.goal
+        g.target_pose.pose.orientation.w = 1.0
+        s.client.send_goal(g)
+        s.goal, s.best, s.last_progress = f.goal, math.inf, now
+        s.goals += 1
+        rospy.loginfo("explorer: %s -> frontier of %.1f m at (%.2f, %.2f), %.1f m away, cost %.2f", s.name, f.size,
+                      f.goal[0], f.goal[1], f.distance[s.name], f.cost(s.name, self.params))
+
+    def finish(self, fmap: FrontierMap) -> None:
+        self.done = True
+        self.timer.shutdown()
+        for s in self.robots.values():
+            if s.goal is not None:
+                s.client.cancel_goal()
+        known = int((fmap.free | (fmap.grid.data >= 65)).sum()) * fmap.res ** 2
+        rospy.loginfo("explorer: exploration finished after %.0f s of sim time: %.1f m² known, %s; %d goals "
+                      "blacklisted, %d frontiers without a reachable goal", rospy.get_time() - self.start, known,
+                      ", ".join(f"{s.name} {s.goals} goals" for s in self.robots.values()), len(self.blacklist),
+                      len(fmap.unreachable))
+        if self.map_file:
+            save_map_file(fmap.grid, self.map_file, "explorer")
+        rospy.signal_shutdown("exploration finished")
+
+
+def main(argv=None):
+    rospy.init_node("explorer")
+    try:
+        FrontierExplorerNode()
+    except (ValueError, TypeError) as exc:
+        rospy.logfatal("explorer: bad parameter: %s", exc)
+        sys.exit(2)
+    except RuntimeError as exc:
+        rospy.logfatal(str(exc))
+        sys.exit(1)
+    rospy.spin()
