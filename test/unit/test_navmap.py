@@ -101,4 +101,4 @@ def test_mission_on_a_map_replans_around_parked_robots_on_the_map(mundo):
     ok, why = audit_path(pts, world.walls, 0.3 - 0.05 * np.sqrt(2), world.bounds)
     assert ok, why
     m.cancel()
-    assert m.state == State.IDLE and m.tick((3.0, -2.0, 0.0), {}, 0.05) == (0.0, 0.0)
+    assert m.state == State.IDLE and m.tick((3.0, -2.0, 0.0), {}, 0.05).command == (0.0, 0.0)
