@@ -30,6 +30,7 @@ sys.path.insert(0, os.path.join(ROOT, "src"))
 from path_planning.mapio import load_map  # noqa: E402
 from path_planning.mapping.metrics import map_quality, wall_raster  # noqa: E402
 from path_planning.world import load_world  # noqa: E402
+from mapping import render  # noqa: E402  (bench/mapping.py's rendering: grey unknown, red true walls)
 
 
 def shared_dir():
@@ -45,9 +46,11 @@ def worlds():
                      (-6.0, 6.0, -6.0, 6.0))}
     sh = shared_dir()
     if sh:
-        # turtlebot3_gazebo's turtlebot3_world.launch spawns at (-2.0, -0.5); r2 beside it
+        models = os.path.join(sh, "testdata", "turtlebot3", "models")   # model:// of its world (and the runs')
+        os.environ["GAZEBO_MODEL_PATH"] = ":".join(v for v in (models, os.environ.get("GAZEBO_MODEL_PATH")) if v)
+        # the spawns of test/tb3_world.test, between the pillars and the hexagon walls
         out["turtlebot3_world"] = (os.path.join(sh, "testdata", "turtlebot3", "worlds", "turtlebot3_world.world"),
-                                   {"r1": (-2.0, -0.5), "r2": (-2.0, 0.5)}, (-3.0, 3.0, -3.0, 3.0))
+                                   {"r1": (-2.0, 0.55), "r2": (2.0, -0.55)}, (-3.0, 3.0, -3.0, 3.0))
     return out
 
 
@@ -85,30 +88,6 @@ def run(name, wfile, spawns, region, robots, noise, port, out_prefix, max_time):
     with open(mapname + ".log", "w") as f:
         f.write(p.stdout)
     return mapname, sim, wall, maxed, p.stdout.count("blacklisted")
-
-
-def render(grid, world, path, title, spawns):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    d = grid.data
-    img = np.where(d < 0, 0.75, np.where(d >= 65, 0.0, 1.0))
-    x0, y0 = grid.origin[:2]
-    ext = (x0, x0 + grid.width * grid.resolution, y0, y0 + grid.height * grid.resolution)
-    fig, ax = plt.subplots(figsize=(7, 7))
-    ax.imshow(img, origin="lower", cmap="gray", vmin=0, vmax=1, extent=ext, interpolation="nearest")
-    for b in world.walls:
-        c = b.corners()
-        ax.plot(np.r_[c[:, 0], c[0, 0]], np.r_[c[:, 1], c[0, 1]], "r-", lw=0.6)
-    for x, y in spawns.values():
-        ax.plot(x, y, "go", ms=5)
-    b = world.bounds
-    ax.set_xlim(max(b[0], -6.5), min(b[1], 6.5))
-    ax.set_ylim(max(b[2], -6.5), min(b[3], 6.5))
-    ax.set_title(title, fontsize=9)
-    fig.savefig(path, dpi=100, bbox_inches="tight")
-    plt.close(fig)
 
 
 def main():
@@ -157,7 +136,7 @@ def main():
         if a.png:
             render(grid, world, f"{a.png}_{name}_{len(robots)}r_{'noise' if noise else 'truth'}.png",
                    f"{name}, {len(robots)} robot(s), {poses}: {sim:.0f} s sim, F1 {q.f1:.3f}, "
-                   f"explored {100 * explored:.1f}%", spawns)
+                   f"explored {100 * explored:.1f}%")
 
 
 if __name__ == "__main__":

@@ -118,3 +118,9 @@ def test_missing_rays_clear_open_space_without_a_hit():
     assert (east == 0).all() and occ[50, 72] == -1 and (occ_plain[50, 51:70] == -1).all()
     assert (occ[51:70, 50] == -1).all()                   # the NaN beam (a dropped one) clears nothing
     assert (occ == 100).sum() == (occ_plain == 100).sum() == 1   # only the real return is a hit
+
+
+def test_a_robot_outside_the_region_still_reaches_the_frontiers_inside():
+    fm = FrontierMap(corridor_map(), {"r1": (1.5, 1.0)}, FrontierParams(region=(2.0, 6.0, 0.0, 2.0)))
+    assert fm.start_cells["r1"] is not None and len(fm.frontiers) == 1
+    assert fm.frontiers[0].goal[0] >= 2.0

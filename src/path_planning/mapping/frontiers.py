@@ -84,8 +84,8 @@ class FrontierMap:
             xs, ys = self.centres(np.arange(w), np.arange(h))
             x0, x1, y0, y1 = params.region
             inside = ((ys >= y0) & (ys <= y1))[:, None] & ((xs >= x0) & (xs <= x1))[None, :]
-        self.free = (data >= 0) & (data <= params.free_value) & inside
-        self.unknown = (data < 0) & inside
+        self.free = (data >= 0) & (data <= params.free_value)   # searched everywhere: a robot may stand outside
+        self.unknown = (data < 0) & inside                       # frontiers only inside the region
         self.goal_ok = ~GridChecker(grid, params.clearance, unknown_is_obstacle=False).blocked & inside
         self.start_cells: Dict[str, Optional[Tuple[int, int]]] = {}
         self.dist: Dict[str, np.ndarray] = {}
@@ -201,7 +201,7 @@ class FrontierMap:
         h, w = self.free.shape
         i0, i1 = max(int(ci.min()) - r, 0), min(int(ci.max()) + r + 1, w)
         j0, j1 = max(int(cj.min()) - r, 0), min(int(cj.max()) + r + 1, h)
-        cand = self.reached[j0:j1, i0:i1] & self.goal_ok[j0:j1, i0:i1]
+        cand = self.reached[j0:j1, i0:i1] & self.goal_ok[j0:j1, i0:i1]   # goal_ok: inside the region
         vj, vi = np.nonzero(cand)
         if not len(vi):
             return None

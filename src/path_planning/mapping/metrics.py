@@ -43,6 +43,12 @@ def wall_raster(world: World, like: OccupancyGrid) -> np.ndarray:
     xs = ox + res * (np.arange(like.width) + 0.5)
     ys = oy + res * (np.arange(like.height) + 0.5)
     gx, gy = np.meshgrid(xs, ys)
+    if not world.boxes_only:   # cylinders and meshes too: the exact checker's distance at the centres
+        from dataclasses import replace
+
+        from path_planning.collision import exact_checker
+        solid = exact_checker(replace(world, boxes=world.walls), 0.0)
+        return (solid.distance(np.column_stack([gx.ravel(), gy.ravel()])) <= 0.0).reshape(gx.shape)
     out = np.zeros(gx.shape, dtype=bool)
     eps = 1e-9
     for b in world.walls:  # a handful of walls; the cells are vectorized

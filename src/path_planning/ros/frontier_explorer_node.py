@@ -148,7 +148,8 @@ class FrontierExplorerNode:
             rospy.logwarn("explorer: ~max_time %.0f s reached with %d frontiers left: stopping", self.max_time, len(left))
             self.finish(fmap)
             return
-        busy = any(s.goal is not None for s in self.robots.values())
+        lost = [r for r in self.robots if fmap.start_cells.get(r) is None]   # cannot tell what it reaches
+        busy = lost or any(s.goal is not None for s in self.robots.values())
         if busy or open_frontiers(fmap, self.blacklist, self.params):
             self.empty_since = None
         elif self.empty_since is None:
