@@ -20,6 +20,8 @@
   <arg name="sigma_r2" default="0.7" doc="r2's RRT step, m"/>
   <arg name="iterations_r1" default="1000" doc="r1's sample budget"/>
   <arg name="iterations_r2" default="1000" doc="r2's sample budget"/>
+  <arg name="early_stop_r1" default="true" doc="r1's PRM stopping rule near the goal (false: all n samples, Prueba 3)"/>
+  <arg name="early_stop_r2" default="true" doc="r2's PRM stopping rule near the goal"/>
   <arg name="extraction" default="astar" doc="astar | thesis"/>
   <arg name="smooth" default="false" doc="shortcut-smooth both paths"/>
   <arg name="retries" default="2" doc="replanning attempts with the next seed after 'no path' (0: the thesis's single attempt)"/>
@@ -56,6 +58,7 @@
     <arg name="seed" value="$(arg seed_r1)"/>
     <arg name="sigma" value="$(arg sigma_r1)"/>
     <arg name="iterations" value="$(arg iterations_r1)"/>
+    <arg name="early_stop" value="$(arg early_stop_r1)"/>
     <arg name="extraction" value="$(arg extraction)"/>
     <arg name="smooth" value="$(arg smooth)"/>
     <arg name="visualize_growth" value="$(arg visualize_growth)"/>
@@ -71,6 +74,7 @@
     <arg name="seed" value="$(arg seed_r2)"/>
     <arg name="sigma" value="$(arg sigma_r2)"/>
     <arg name="iterations" value="$(arg iterations_r2)"/>
+    <arg name="early_stop" value="$(arg early_stop_r2)"/>
     <arg name="extraction" value="$(arg extraction)"/>
     <arg name="smooth" value="$(arg smooth)"/>
     <arg name="visualize_growth" value="$(arg visualize_growth)"/>

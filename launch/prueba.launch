@@ -18,6 +18,8 @@
   <arg name="sigma_r2" default="0.7" doc="r2's RRT step, m"/>
   <arg name="iterations_r1" default="1000" doc="r1's sample budget"/>
   <arg name="iterations_r2" default="1000" doc="r2's sample budget"/>
+  <arg name="early_stop_r1" default="true" doc="r1's PRM stopping rule near the goal (false: all n samples, Prueba 3)"/>
+  <arg name="early_stop_r2" default="true" doc="r2's PRM stopping rule near the goal"/>
   <arg name="retries" default="2" doc="replanning attempts after 'no path' (0: the thesis's single attempt)"/>
   <arg name="run_id" default="" doc="label in results/runs.csv"/>
   <arg name="results_dir" default="" doc="where runs.csv goes"/>
@@ -40,6 +42,8 @@
     <arg name="sigma_r2" value="$(arg sigma_r2)"/>
     <arg name="iterations_r1" value="$(arg iterations_r1)"/>
     <arg name="iterations_r2" value="$(arg iterations_r2)"/>
+    <arg name="early_stop_r1" value="$(arg early_stop_r1)"/>
+    <arg name="early_stop_r2" value="$(arg early_stop_r2)"/>
     <arg name="retries" value="$(arg retries)"/>
     <arg name="run_id" value="$(arg run_id)"/>
     <arg name="results_dir" value="$(arg results_dir)"/>

@@ -19,3 +19,4 @@ prm:
   goal_radius: 1.0      # m, stop sampling when a sample lands this close to the goal (free segment)...
   min_samples: 40       # ...after more than this many samples
   expand: false         # extension, not the thesis: keep sampling until start and goal connect
+  early_stop: true      # the stopping rule above (Pruebas 1-2); false samples all n (the thesis's Prueba 3)

@@ -22,7 +22,7 @@ pruebas:
     obstacles_prm: {r1: prueba3_prm_r1, r2: prueba3_prm_r2} # PRM: one stage and region per robot
     queries: {r1: {start: [1.0, -2.0], goal: [-1.0, 4.5]}, r2: {start: [5.5, -1.5], goal: [-3.0, -3.5]}}
     rrt: {sigma: 0.9, iterations: 1000}
-    prm: {iterations: 100}
+    prm: {iterations: 100, early_stop: false}             # the thesis's tests 41/42: all n samples (Table 3.4)
     sweep_rrt_sigma: [0.9, 0.7, 0.5, 0.3]
     sweep_prm_iterations: {r1: [90, 120, 150], r2: [50, 70, 100]}
 

@@ -7,6 +7,7 @@
   <arg name="seed" default="1" doc="planner seed (the same seed repeats the run exactly)"/>
   <arg name="sigma" default="0.8" doc="RRT step length, m, [0.1, 0.9]"/>
   <arg name="iterations" default="1000" doc="sample budget n"/>
+  <arg name="early_stop" default="true" doc="PRM: stop sampling near the goal (false: all n samples, the thesis's Prueba 3)"/>
   <arg name="extraction" default="astar" doc="astar | thesis (greedy KD-tree walk)"/>
   <arg name="smooth" default="false" doc="shortcut-smooth the extracted path (stays in free space)"/>
   <arg name="retries" default="2" doc="on 'no path' after sampling, plan again with the next seed this many times (0: the thesis's single attempt)"/>
@@ -23,6 +24,7 @@
       <param name="seed" value="$(arg seed)"/>
       <param name="sigma" value="$(arg sigma)"/>
       <param name="iterations" value="$(arg iterations)"/>
+      <param name="early_stop" value="$(arg early_stop)"/>
       <param name="extraction" value="$(arg extraction)"/>
       <param name="smooth" value="$(arg smooth)"/>
       <param name="visualize_growth" value="$(arg visualize_growth)"/>

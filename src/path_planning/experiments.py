@@ -36,11 +36,14 @@ class RobotQuery:
     algorithm: str
     sigma: Optional[float] = None
     iterations: int = 1000
+    early_stop: bool = True      # PRM's 1 m stopping rule; the thesis's Prueba 3 ran without it
 
     def params(self, base: PlannerParams, seed: int) -> PlannerParams:
         kw = {"algorithm": self.algorithm, "iterations": self.iterations, "seed": seed}
         if self.sigma is not None:
             kw["sigma"] = self.sigma
+        if self.algorithm == "prm":
+            kw["early_stop"] = self.early_stop
         return base.with_overrides(**kw)
 
 
@@ -70,7 +73,8 @@ def prueba_queries(prueba: int, algorithm: str, draw: Sequence[int] = (4, 1, 7),
         s = (sigma or {}).get(r, defaults.get("sigma")) if algorithm == "rrt" else None
         n = int((iterations or {}).get(r, defaults["iterations"]))
         goal = tuple((goals or {}).get(r, q["goal"]))
-        out.append(RobotQuery(r, tuple(q["start"]), goal, obstacles, algorithm, s, n))
+        out.append(RobotQuery(r, tuple(q["start"]), goal, obstacles, algorithm, s, n,
+                              bool(defaults.get("early_stop", True))))
     return out
 
 

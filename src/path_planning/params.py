@@ -61,14 +61,16 @@ class PRMParams:
     goal_radius: float = 1.0       # m, sampling stops when a sample lands this close to the goal...
     min_samples: int = 40          # ...with a free segment, after more than this many samples
     expand: bool = False           # extension: keep sampling until start and goal connect (not the thesis)
+    early_stop: bool = True        # the 1 m stopping rule above; false: all n samples (thesis's Prueba 3)
 
     def __post_init__(self):
         _num("prm.sample_clearance", self.sample_clearance, 0.0, 5.0, fix=" (metres)")
         _num("prm.neighbours", self.neighbours, 1, 64, integer=True)
         _num("prm.goal_radius", self.goal_radius, 0.0, 12.0, lo_open=True, fix=" (metres, > 0)")
         _num("prm.min_samples", self.min_samples, 0, 10 ** 7, integer=True)
-        if not isinstance(self.expand, bool):
-            raise ParamError(f"prm.expand={self.expand!r} must be true or false")
+        for name in ("expand", "early_stop"):
+            if not isinstance(getattr(self, name), bool):
+                raise ParamError(f"prm.{name}={getattr(self, name)!r} must be true or false")
 
 
 @dataclass(frozen=True)

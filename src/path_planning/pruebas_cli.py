@@ -67,6 +67,8 @@ def launch_args(a) -> List[str]:
                 f"{q.robot}_x:={q.start[0]}", f"{q.robot}_y:={q.start[1]}", f"goal_{q.robot}:={q.goal[0]} {q.goal[1]}"]
         if q.sigma is not None:
             out.append(f"sigma_{q.robot}:={q.sigma}")
+        if q.algorithm == "prm":
+            out.append(f"early_stop_{q.robot}:={str(q.early_stop).lower()}")
     return out
 
 

@@ -150,16 +150,6 @@ def _reading(rows, worse) -> List[str]:
                      ", ".join(f"{r['config']} {r['robot']} ({r['len_raw']:.2f} vs {r['th_len']:.2f} m)" for r in raw_longer) +
                      ". A randomized planner's median against one run; also, the thesis's PRM checked its edges against "
                      "the bare walls (no 0.3 m clearance), which allows shorter paths than any valid one.")
-    same = {}
-    for r in rows:
-        if r["config"].startswith("PRM n="):
-            same.setdefault(r["robot"], set()).add((r["it"], r["len_raw"]))
-    if any(len(v) == 1 for v in same.values()):
-        lines.append("- PRM in Prueba 3: the rows for different n give the same roadmaps for " +
-                     ", ".join(k for k, v in same.items() if len(v) == 1) +
-                     " because the thesis's stopping rule ends sampling at the first sample that lands within 1 m of "
-                     "the goal after 40 samples, before n is reached; the thesis's Table 3.4 reports iterations = n, so "
-                     "its runs there sampled all n.")
     below = [r for r in rows if r["th_len"] is not None and r["optimal"] == r["optimal"] and r["th_len"] < r["optimal"] - 1e-6]
     if below:
         lines.append("- Thesis lengths below the optimum at 0.3 m clearance (impossible for a valid path, so the "
@@ -167,10 +157,13 @@ def _reading(rows, worse) -> List[str]:
                      ", ".join(f"{r['config']} {r['robot']} ({r['th_len']:.2f} < {r['optimal']:.2f} m)" for r in below) + ".")
     prm = [r for r in rows if r["config"].startswith("PRM") and r["success"] < 1.0]
     if prm:
-        lines.append("- PRM success below 100% is the thesis's own stopping rule (stop sampling once a sample lands "
-                     "within 1 m of the goal after 40 samples): the roadmap then often does not yet connect start "
-                     "and goal. The planner node retries with the next seed (retries:=2); these rows count the "
-                     "first attempt only, as the thesis did.")
+        lines.append("- PRM success below 100% in Pruebas 1-2 is the thesis's own stopping rule (stop sampling once a "
+                     "sample lands within 1 m of the goal after 40 samples): the roadmap then often does not yet "
+                     "connect start and goal. In Prueba 3 (Table 3.4) there is no early stop, as in the thesis's "
+                     "code (its tests 41/42): all n samples are drawn, the goal is the n-th node (iterations = nodes "
+                     "= n), and 50-150 nodes in the maze often leave start and goal in different components. The "
+                     "planner node retries with the next seed (retries:=2); these rows count the first attempt "
+                     "only, as the thesis did.")
     lines.append("- Iterations and nodes: RRT counts samples drawn and nodes kept, as the thesis; medians differ "
                  "from the thesis's single runs by the spread of a randomized planner (see the success column).")
     return lines

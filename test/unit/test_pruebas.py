@@ -82,3 +82,16 @@ def test_table_and_summary_commands(tmp_path, capsys):
     assert pruebas_cli.main(["summary", *runs, "--plot", str(png)]) == 0
     out = capsys.readouterr().out
     assert "ambos robots con ruta: 1 (50%)" in out and png.stat().st_size > 1000
+
+
+def test_prueba3_prm_samples_all_n_as_the_thesis():
+    """Table 3.4 reports iterations = nodes = n: the thesis's maze tests (41/42) had no early stop."""
+    for n1, n2 in ((90, 50), (150, 100)):
+        qs = prueba_queries(3, "prm", iterations={"r1": n1, "r2": n2})
+        assert [q.early_stop for q in qs] == [False, False]
+        rows = run_trials(qs, 2, seed=3)
+        assert [(r.iterations, r.nodes) for r in rows if r.robot == "r1"] == [(n1, n1)] * 2
+        assert [(r.iterations, r.nodes) for r in rows if r.robot == "r2"] == [(n2, n2)] * 2
+    assert all(q.early_stop for q in prueba_queries(1, "prm") + prueba_queries(2, "prm"))
+    assert "early_stop_r1:=false" in pruebas_cli.launch_args(pruebas_cli.build_parser().parse_args(
+        ["launch-args", "--prueba", "3", "--algoritmo", "prm"]))

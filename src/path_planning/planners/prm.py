@@ -3,7 +3,9 @@
 Samples are drawn uniformly in the sampling region and kept when they clear every obstacle by
 ``sample_clearance`` (0.4 m). Sampling stops when a kept sample lands within ``goal_radius`` (1 m) of
 the goal with a free segment after more than ``min_samples`` (40) samples, or after ``iterations``
-kept samples. Then every node (start and goal included) is linked to its ``neighbours`` (4) nearest
+kept samples. ``early_stop`` false is the thesis's Prueba 3 (its test numbers 41/42): no stop near
+the goal, all n−1 samples are drawn and the goal is the n-th node (iterations = nodes = n, Table 3.4).
+Then every node (start and goal included) is linked to its ``neighbours`` (4) nearest
 neighbours whose segment is free at the clearance (scikit-learn KDTree, as the thesis). Unlike the
 thesis's code, edges are checked at the clearance, and a configured sampling region is applied.
 
@@ -116,12 +118,15 @@ def solve(problem: Problem, params: PlannerParams, rng: np.random.Generator) -> 
     goal = problem.goal
     kept = np.zeros((0, 2))
     stop_at = None
-    while len(kept) < n_max and stop_at is None:
-        batch = _draw_kept(problem, rng, min(_BATCH, n_max - len(kept)), p.sample_clearance, stats)
+    want = n_max if p.early_stop else n_max - 1    # without the stop, the goal is the n-th node
+    while len(kept) < want and stop_at is None:
+        batch = _draw_kept(problem, rng, min(_BATCH, want - len(kept)), p.sample_clearance, stats)
         if len(batch) == 0:
             break
         base = len(kept)
         kept = np.concatenate([kept, batch])
+        if not p.early_stop:
+            continue
         near = np.hypot(batch[:, 0] - goal[0], batch[:, 1] - goal[1]) < p.goal_radius
         idx = np.flatnonzero(near & (base + np.arange(len(batch)) + 1 > p.min_samples))
         for i in idx.tolist():
@@ -130,7 +135,7 @@ def solve(problem: Problem, params: PlannerParams, rng: np.random.Generator) -> 
                 break
     if stop_at is not None:
         kept = kept[:stop_at + 1]
-    iterations = len(kept)
+    goal_counts = 0 if p.early_stop else 1
 
     def build(samples):
         nodes = np.vstack([problem.start, samples, goal])
@@ -142,19 +147,23 @@ def solve(problem: Problem, params: PlannerParams, rng: np.random.Generator) -> 
 
     nodes, edges = build(kept)
     if p.expand:
-        while not _connected(len(nodes), edges, 0, len(nodes) - 1) and len(kept) < n_max:
-            more = _draw_kept(problem, rng, min(len(kept), n_max - len(kept)) or 1, p.sample_clearance, stats)
+        while not _connected(len(nodes), edges, 0, len(nodes) - 1) and len(kept) < want:
+            more = _draw_kept(problem, rng, min(len(kept), want - len(kept)) or 1, p.sample_clearance, stats)
             if len(more) == 0:
                 break
             kept = np.concatenate([kept, more])
             nodes, edges = build(kept)
-        iterations = len(kept)
+    iterations = len(kept) + goal_counts
     reason = ""
     if not _connected(len(nodes), edges, 0, len(nodes) - 1):
-        why = (f"sampling stopped near the goal after {iterations} samples" if stop_at is not None
-               else f"no sample landed within {p.goal_radius} m of the goal in {iterations} samples")
+        if not p.early_stop:
+            why = f"all {iterations - 1} samples drawn, no early stop"
+        elif stop_at is not None:
+            why = f"sampling stopped near the goal after {iterations} samples"
+        else:
+            why = f"no sample landed within {p.goal_radius} m of the goal in {iterations} samples"
         reason = (f"the roadmap does not connect start and goal ({why}; {len(nodes)} nodes, "
                   f"{len(edges)} edges, {p.neighbours} neighbours each)")
-    g = SearchGraph(nodes, edges, iterations, len(kept), 0, len(nodes) - 1, reason=reason)
+    g = SearchGraph(nodes, edges, iterations, len(kept) + goal_counts, 0, len(nodes) - 1, reason=reason)
     g.stats = stats
     return g

@@ -39,7 +39,7 @@ from path_planning.ros import markers as mk
 from path_planning.world import WorldError, build_world, package_root
 
 PLANNER_KEYS = ("algorithm", "iterations", "sigma", "seed", "clearance", "extraction", "smooth",
-                "neighbours", "region", "goal_bias", "goal_radius", "sample_clearance")
+                "neighbours", "region", "goal_bias", "goal_radius", "sample_clearance", "early_stop")
 
 
 class ConfigError(ValueError):
