@@ -1,12 +1,13 @@
 """Helpers shared by the simulator's rostest nodes: sim-time waits that never rospy.sleep before
 /clock (ROS_NOTES §4), latest-message caches and a cmd_vel driver."""
-import math
 import threading
 import time
 
 import rospy
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
+
+from path_planning.ros.conversions import pose2d_of
 
 
 def wait_for_clock(timeout=30.0):
@@ -51,13 +52,8 @@ class Latest:
         return self.msg
 
 
-def yaw_of(q):
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
-
-
 def xy_yaw(odom: Odometry):
-    p = odom.pose.pose
-    return p.position.x, p.position.y, yaw_of(p.orientation)
+    return pose2d_of(odom)
 
 
 class Driver:

@@ -26,6 +26,7 @@ from typing import Optional, Sequence, Tuple
 
 import numpy as np
 
+from path_planning.geometry import point_to_polyline, wrap_angle
 V_MAX = 0.22   # m/s, TurtleBot3 Burger (thesis Table 1.1)
 W_MAX = 2.84   # rad/s
 
@@ -144,7 +145,7 @@ class PathFollower:
             carrot = self.goal + p.offset_l * np.array([c, s_])
         to_carrot = carrot - np.array([x, y])
         heading_err = math.atan2(to_carrot[1], to_carrot[0]) - th
-        heading_err = math.atan2(math.sin(heading_err), math.cos(heading_err))
+        heading_err = wrap_angle(heading_err)
         if np.linalg.norm(to_carrot) > 0.5 * p.offset_l and abs(heading_err) > p.turn_in_place:
             # Facing away from the path (a fresh start, a sharp corner): turn on the spot, so that
             # the wheel axis stays where it is instead of sweeping an arc towards a wall.
@@ -164,7 +165,7 @@ def unicycle_step(pose: Sequence[float], u: float, w: float, dt: float) -> np.nd
     th2 = th + w * dt
     r = u / w
     return np.array([x + r * (math.sin(th2) - math.sin(th)), y - r * (math.cos(th2) - math.cos(th)),
-                     math.atan2(math.sin(th2), math.cos(th2))])
+                     wrap_angle(th2)])
 
 
 def simulate(path: Sequence[Sequence[float]], start_pose: Sequence[float],
@@ -192,14 +193,4 @@ def simulate(path: Sequence[Sequence[float]], start_pose: Sequence[float],
 
 def max_deviation(points: np.ndarray, path: np.ndarray) -> float:
     """Largest distance from any of ``points`` to the polyline ``path``."""
-    pts = np.asarray(points, dtype=float)
-    path = np.asarray(path, dtype=float)
-    if len(path) == 1:
-        return float(np.max(np.linalg.norm(pts - path[0], axis=1)))
-    a, b = path[:-1], path[1:]
-    ab = b - a
-    denom = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-12)
-    ap = pts[:, None, :] - a[None, :, :]
-    t = np.clip(np.einsum("kij,ij->ki", ap, ab) / denom, 0.0, 1.0)
-    closest = a[None] + t[..., None] * ab[None]
-    return float(np.max(np.min(np.linalg.norm(pts[:, None, :] - closest, axis=2), axis=1)))
+    return float(np.max(point_to_polyline(points, path)))

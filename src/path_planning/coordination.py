@@ -21,6 +21,7 @@ from typing import Dict, Optional, Sequence
 
 import numpy as np
 
+from path_planning.geometry import closest_on_polyline, point_to_polyline
 
 @dataclass(frozen=True)
 class CoordinationParams:
@@ -47,31 +48,14 @@ class Peer:
     parked: bool = False    # arrived (or idle): it will not move on by itself
 
 
-def point_to_polyline(points: np.ndarray, poly: np.ndarray) -> np.ndarray:
-    """Distance from each of ``points`` (N, 2) to the polyline ``poly`` (K, 2)."""
-    pts = np.asarray(points, dtype=float).reshape(-1, 2)
-    poly = np.asarray(poly, dtype=float).reshape(-1, 2)
-    if len(poly) == 1:
-        return np.linalg.norm(pts - poly[0], axis=1)
-    a, ab = poly[:-1], np.diff(poly, axis=0)
-    denom = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-12)
-    t = np.clip(np.einsum("kij,ij->ki", pts[:, None, :] - a[None], ab) / denom, 0.0, 1.0)
-    closest = a[None] + t[..., None] * ab[None]
-    return np.min(np.linalg.norm(pts[:, None, :] - closest, axis=2), axis=1)
-
-
 def remaining_path(path: np.ndarray, position: Sequence[float]) -> np.ndarray:
     """The rest of ``path`` from its point closest to ``position`` (prefixed by that point)."""
     path = np.asarray(path, dtype=float).reshape(-1, 2)
     if len(path) == 1:
         return path.copy()
-    p = np.asarray(position[:2], dtype=float)
-    a, ab = path[:-1], np.diff(path, axis=0)
-    denom = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-12)
-    t = np.clip(np.einsum("ij,ij->i", p - a, ab) / denom, 0.0, 1.0)
-    closest = a + t[:, None] * ab
-    i = int(np.argmin(np.linalg.norm(closest - p, axis=1)))
-    return np.vstack([closest[i], path[i + 1:]])
+    closest, dist = closest_on_polyline(np.asarray(position[:2], dtype=float), path)
+    i = int(np.argmin(dist[0]))
+    return np.vstack([closest[0, i], path[i + 1:]])
 
 
 class Coordinator:

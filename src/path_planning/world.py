@@ -14,6 +14,7 @@ from typing import Dict, Iterable, List, Optional, Sequence, Tuple
 
 import numpy as np
 
+from path_planning.geometry import wrap_angle
 from path_planning.yamlfile import read_mapping
 
 DEFAULT_BOUNDS = (-6.0, 6.0, -6.0, 6.0)
@@ -136,10 +137,6 @@ def _compose(parent: Tuple[float, ...], child: Tuple[float, ...]) -> Tuple[float
     return (px + c * cx - s * cy, py + s * cx + c * cy, pz + cz, cr, cp, pyaw + cyaw)
 
 
-def _wrap(a: float) -> float:
-    return math.atan2(math.sin(a), math.cos(a))
-
-
 def load_world(path: str, bounds: Sequence[float] = DEFAULT_BOUNDS) -> World:
     """Read every ``<collision>`` box of every model of a Gazebo SDF world as a wall.
 
@@ -195,7 +192,7 @@ def load_world(path: str, bounds: Sequence[float] = DEFAULT_BOUNDS) -> World:
                     raise WorldError(f"{where} collision '{cname}': box size {sx} {sy} {sz} must be positive")
                 x, y, z, _, _, yaw = _compose(lpose, _pose6(coll.findtext("pose"), f"{where} collision '{cname}'"))
                 boxes.append(Box(name=lname or cname, cx=x, cy=y, size_x=sx, size_y=sy, size_z=sz,
-                                 z=z, yaw=_wrap(yaw), kind="wall"))
+                                 z=z, yaw=wrap_angle(yaw), kind="wall"))
     return World(boxes=tuple(boxes), bounds=tuple(float(v) for v in bounds), source=path)
 
 

@@ -8,7 +8,8 @@ from path_planning.mapio import OccupancyGrid
 from path_planning.mapping.exploration import (DEFAULT_ROUTES, GrowthMonitor, RouteError, WaypointFollower,
                                                parse_routes, route_problems)
 from path_planning.mapping.grid import GridSpec, LogOddsGrid, SensorModel, trace_rays
-from path_planning.mapping.mapper import MapperConfig, MultiRobotMapper, compose, inverse
+from path_planning.geometry import compose, inverse
+from path_planning.mapping.mapper import MapperConfig, MultiRobotMapper
 from path_planning.mapping.matcher import CorrelativeMatcher
 from path_planning.mapping.metrics import map_quality, wall_raster
 from path_planning.world import Box, World, load_world

@@ -14,6 +14,8 @@ from collections import deque
 from dataclasses import dataclass
 from typing import Dict, List, Mapping, Optional, Sequence, Tuple
 
+from path_planning.geometry import wrap_angle
+
 Point = Tuple[float, float]
 
 ROUTE_CLEARANCE = 0.30  # m, the thesis's espacioRutaParedes; the Burger's radius is ~0.11 m
@@ -100,7 +102,7 @@ class WaypointFollower:
             self.index += 1
         if self.done:
             return 0.0, 0.0
-        err = math.atan2(math.sin(math.atan2(ty - y, tx - x) - yaw), math.cos(math.atan2(ty - y, tx - x) - yaw))
+        err = wrap_angle(math.atan2(ty - y, tx - x) - yaw)
         w = max(-cfg.w_max, min(cfg.w_max, cfg.k_heading * err))
         if abs(err) > cfg.turn_in_place:
             return 0.0, w

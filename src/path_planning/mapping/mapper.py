@@ -10,31 +10,14 @@ another robot are left out, so that robots do not map each other. ROS-free.
 """
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, field
-from typing import Dict, Optional, Sequence, Tuple
+from dataclasses import dataclass
+from typing import Dict, Optional, Sequence
 
 import numpy as np
 
+from path_planning.geometry import Pose, compose, inverse
 from path_planning.mapping.grid import GridSpec, LogOddsGrid, SensorModel
 from path_planning.mapping.matcher import CorrelativeMatcher, MatchResult, MatcherConfig
-
-Pose = Tuple[float, float, float]
-
-
-def compose(a: Sequence[float], b: Sequence[float]) -> Pose:
-    """a ⊕ b for planar poses (x, y, yaw)."""
-    c, s = math.cos(a[2]), math.sin(a[2])
-    return (a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], wrap(a[2] + b[2]))
-
-
-def inverse(a: Sequence[float]) -> Pose:
-    c, s = math.cos(a[2]), math.sin(a[2])
-    return (-c * a[0] - s * a[1], s * a[0] - c * a[1], wrap(-a[2]))
-
-
-def wrap(a: float) -> float:
-    return math.atan2(math.sin(a), math.cos(a))
 
 
 @dataclass(frozen=True)

@@ -16,6 +16,7 @@ from typing import Optional, Sequence, Tuple
 
 import numpy as np
 
+from path_planning.geometry import wrap_angle
 from path_planning.mapping.grid import LogOddsGrid, direction_bin
 
 
@@ -141,7 +142,7 @@ class CorrelativeMatcher:
             k = int(np.argmax(weight * s + log_prior(FX, FY, FT)))
             bx, by, bt = float(FX[k]), float(FY[k]), float(FT[k])
             step_xy, step_yaw = step_xy / 2.0, step_yaw / 2.0
-        pose = (guess[0] + bx, guess[1] + by, _wrap(guess[2] + bt))
+        pose = (guess[0] + bx, guess[1] + by, wrap_angle(guess[2] + bt))
         u, v = to_field(np.array(pose[0]), np.array(pose[1]), np.array(pose[2]))
         iu = np.clip(np.rint(u).astype(np.int64), 0, wp - 1)
         iv = np.clip(np.rint(v).astype(np.int64), 0, hp - 1)
@@ -177,5 +178,3 @@ class CorrelativeMatcher:
         return f.sum(axis=-1)
 
 
-def _wrap(a: float) -> float:
-    return math.atan2(math.sin(a), math.cos(a))

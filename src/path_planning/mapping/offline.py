@@ -15,7 +15,8 @@ import numpy as np
 
 from path_planning.mapping.exploration import (DEFAULT_ROUTES, FollowerConfig, GrowthMonitor,
                                                WaypointFollower)
-from path_planning.mapping.mapper import MapperConfig, MultiRobotMapper, wrap
+from path_planning.geometry import wrap_angle
+from path_planning.mapping.mapper import MapperConfig, MultiRobotMapper
 
 
 @dataclass
@@ -78,7 +79,7 @@ def map_world(sim_params, mapper_config: MapperConfig = MapperConfig(),
                     scans += 1
                     truth = sim.truth(rs.name).pose
                     errors[rs.name].append(float(np.hypot(est[0] - truth.x, est[1] - truth.y)))
-                    heading[rs.name].append(wrap(est[2] - truth.yaw))
+                    heading[rs.name].append(wrap_angle(est[2] - truth.yaw))
                 if growth is not None and growth.update(state.time, mapper.grid.known_area()):
                     stopped = True
                     break

@@ -8,7 +8,6 @@ Params: ``~robots``, ``~routes`` ({robot: [[x, y], ...]}, default: the routes fo
 """
 from __future__ import annotations
 
-import math
 import os
 import sys
 import threading
@@ -21,6 +20,7 @@ from path_planning.mapio import MapError, save_map
 from path_planning.mapping.exploration import (DEFAULT_ROUTES, GrowthMonitor, RouteError, WaypointFollower,
                                                parse_routes)
 from path_planning.ros.map_msgs import from_msg
+from path_planning.ros.conversions import pose2d_of
 
 
 class ExplorerNode:
@@ -49,11 +49,9 @@ class ExplorerNode:
     def on_pose(self, msg: PoseStamped, robot: str) -> None:
         if self.done:
             return
-        q = msg.pose.orientation
-        yaw = math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
         f = self.followers[robot]
         before = f.index
-        v, w = f.command((msg.pose.position.x, msg.pose.position.y, yaw))
+        v, w = f.command(pose2d_of(msg))
         if f.index != before:
             rospy.loginfo("explorer: %s reached waypoint %d/%d", robot, f.index, len(f.route))
         cmd = Twist()

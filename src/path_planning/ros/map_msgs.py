@@ -1,7 +1,6 @@
 """Conversions between mapio's :class:`OccupancyGrid` and ``nav_msgs/OccupancyGrid`` / ``MapMetaData``."""
 from __future__ import annotations
 
-import math
 
 import numpy as np
 import rospy
@@ -9,6 +8,7 @@ from nav_msgs.msg import MapMetaData
 from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 
 from path_planning.mapio import OccupancyGrid
+from path_planning.ros.conversions import set_yaw, yaw_of
 
 
 def metadata(grid: OccupancyGrid, stamp=None) -> MapMetaData:
@@ -18,7 +18,7 @@ def metadata(grid: OccupancyGrid, stamp=None) -> MapMetaData:
     m.width, m.height = grid.width, grid.height
     x, y, yaw = grid.origin
     m.origin.position.x, m.origin.position.y = x, y
-    m.origin.orientation.z, m.origin.orientation.w = math.sin(yaw / 2.0), math.cos(yaw / 2.0)
+    set_yaw(m.origin.orientation, yaw)
     return m
 
 
@@ -33,8 +33,7 @@ def to_msg(grid: OccupancyGrid, stamp=None, frame_id: str = None) -> OccupancyGr
 
 
 def from_msg(msg: OccupancyGridMsg) -> OccupancyGrid:
-    q = msg.info.origin.orientation
-    yaw = math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+    yaw = yaw_of(msg.info.origin.orientation)
     data = np.asarray(msg.data, dtype=np.int8).reshape(msg.info.height, msg.info.width)
     p = msg.info.origin.position
     return OccupancyGrid(data=data, resolution=float(msg.info.resolution), origin=(p.x, p.y, yaw),

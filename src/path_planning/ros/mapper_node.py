@@ -7,7 +7,6 @@ base pose, per scan) and, with ``~publish_tf``, the corrected ``map → <robot>/
 """
 from __future__ import annotations
 
-import math
 import sys
 import threading
 
@@ -19,22 +18,10 @@ from nav_msgs.msg import MapMetaData
 from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 from sensor_msgs.msg import LaserScan
 
-from path_planning.mapping.mapper import MapperConfig, MultiRobotMapper, compose, inverse
+from path_planning.geometry import compose, inverse
+from path_planning.mapping.mapper import MapperConfig, MultiRobotMapper
+from path_planning.ros.conversions import pose2d_of, set_yaw
 from path_planning.ros.map_msgs import metadata, to_msg
-
-
-def _yaw(q) -> float:
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
-
-
-def _pose2d(tf: TransformStamped):
-    t = tf.transform
-    return (t.translation.x, t.translation.y, _yaw(t.rotation))
-
-
-def _set_yaw(q, yaw: float) -> None:
-    q.x = q.y = 0.0
-    q.z, q.w = math.sin(yaw / 2.0), math.cos(yaw / 2.0)
 
 
 class MapperNode:
@@ -80,8 +67,8 @@ class MapperNode:
         except (tf2_ros.LookupException, tf2_ros.ExtrapolationException, tf2_ros.ConnectivityException) as exc:
             rospy.logwarn_throttle(5.0, "%s mapper: scan skipped, no transform: %s", robot, exc)
             return
-        offset = _pose2d(base_scan)
-        odom_base = compose(_pose2d(odom_scan), inverse(offset))
+        offset = pose2d_of(base_scan)
+        odom_base = compose(pose2d_of(odom_scan), inverse(offset))
         ranges = np.asarray(scan.ranges, dtype=float)
         angles = scan.angle_min + scan.angle_increment * np.arange(ranges.size)
         with self.lock:
@@ -92,7 +79,7 @@ class MapperNode:
         msg = PoseStamped()
         msg.header.stamp, msg.header.frame_id = scan.header.stamp, self.map_frame
         msg.pose.position.x, msg.pose.position.y = pose[0], pose[1]
-        _set_yaw(msg.pose.orientation, pose[2])
+        set_yaw(msg.pose.orientation, pose[2])
         self.pose_pubs[robot].publish(msg)
 
     def publish_map(self, _event=None) -> None:
@@ -117,7 +104,7 @@ class MapperNode:
             tf = TransformStamped()
             tf.header.stamp, tf.header.frame_id, tf.child_frame_id = stamp, self.map_frame, f"{name}/odom"
             tf.transform.translation.x, tf.transform.translation.y = x, y
-            _set_yaw(tf.transform.rotation, yaw)
+            set_yaw(tf.transform.rotation, yaw)
             out.append(tf)
         if out:
             self.broadcaster.sendTransform(out)

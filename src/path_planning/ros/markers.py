@@ -5,21 +5,17 @@ CUBE each: a CUBE_LIST cannot rotate its cubes one by one, and rotated walls exi
 """
 from __future__ import annotations
 
-import math
 from typing import Iterable, List, Tuple
 
-from geometry_msgs.msg import Point, Quaternion
+from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
+from path_planning.ros.conversions import quaternion_msg
 from path_planning.world import Box, World
 
 WHITE = (1.0, 1.0, 1.0, 1.0)
 YELLOW = (1.0, 0.85, 0.0, 1.0)
-
-
-def yaw_quaternion(yaw: float) -> Quaternion:
-    return Quaternion(x=0.0, y=0.0, z=math.sin(yaw / 2.0), w=math.cos(yaw / 2.0))
 
 
 def color(rgba: Tuple[float, float, float, float]) -> ColorRGBA:
@@ -38,7 +34,7 @@ def box_marker(box: Box, marker_id: int, ns: str, rgba, frame_id: str = "map", h
     m = Marker(type=Marker.CUBE, action=Marker.ADD, ns=ns, id=marker_id)
     m.header.frame_id = frame_id
     m.pose.position = Point(box.cx, box.cy, height / 2.0)
-    m.pose.orientation = yaw_quaternion(box.yaw)
+    m.pose.orientation = quaternion_msg(box.yaw)
     m.scale.x, m.scale.y, m.scale.z = box.size_x, box.size_y, height
     m.color = color(rgba)
     return m

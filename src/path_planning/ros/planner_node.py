@@ -13,7 +13,6 @@ position), ``planner/result`` (std_msgs/String holding JSON, latched), ``cmd_vel
 from __future__ import annotations
 
 import json
-import math
 import os
 import sys
 import threading
@@ -36,6 +35,7 @@ from path_planning.mission import Mission, State
 from path_planning.params import ParamError, PlannerParams, load_params
 from path_planning.planners.result import PlanResult
 from path_planning.ros import markers as mk
+from path_planning.ros.conversions import path_msg, path_points, pose2d_of
 from path_planning.world import WorldError, build_world, package_root
 
 PLANNER_KEYS = ("algorithm", "iterations", "sigma", "seed", "clearance", "extraction", "smooth",
@@ -44,10 +44,6 @@ PLANNER_KEYS = ("algorithm", "iterations", "sigma", "seed", "clearance", "extrac
 
 class ConfigError(ValueError):
     """A node parameter that cannot be used; the message names it and the fix."""
-
-
-def _yaw(q) -> float:
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 
 
 class PlannerNode:
@@ -142,8 +138,7 @@ class PlannerNode:
             self._pending_goal = np.array([msg.pose.position.x, msg.pose.position.y])
 
     def _on_peer_path(self, msg: Path, name: str):
-        pts = np.array([[p.pose.position.x, p.pose.position.y] for p in msg.poses]).reshape(-1, 2)
-        self.peer_paths[name] = pts
+        self.peer_paths[name] = path_points(msg)
 
     def _on_contacts(self, msg: DiagnosticArray):
         for st in msg.status:
@@ -164,8 +159,7 @@ class PlannerNode:
             t = self.tf_buffer.lookup_transform(self.frame, f"{robot}/base_footprint", rospy.Time(0))
         except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
             return None
-        tr = t.transform
-        return np.array([tr.translation.x, tr.translation.y, _yaw(tr.rotation)])
+        return np.array(pose2d_of(t))
 
     def wait_for_pose(self, timeout: float = 30.0) -> np.ndarray:
         deadline = time.time() + timeout
@@ -193,16 +187,7 @@ class PlannerNode:
         self.pub_plan.publish(self._path_msg(result.path if result else []))
 
     def _path_msg(self, points) -> Path:
-        path = Path()
-        path.header.frame_id = self.frame
-        path.header.stamp = rospy.Time.now()
-        for x, y in points:
-            ps = PoseStamped()
-            ps.header.frame_id = self.frame
-            ps.pose.position.x, ps.pose.position.y = float(x), float(y)
-            ps.pose.orientation.w = 1.0
-            path.poses.append(ps)
-        return path
+        return path_msg(points, self.frame, rospy.Time.now())
 
     def _animate_growth(self, start, goal, result: PlanResult, frames: int = 20, hz: float = 10.0):
         """Replay the tree/roadmap growing, at most ``hz`` frames a second (after planning: the

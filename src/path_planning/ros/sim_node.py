@@ -15,7 +15,6 @@ without one) and ``/rX/initialpose`` (rviz's 2D Pose Estimate teleports the robo
 from __future__ import annotations
 
 import collections
-import math
 import sys
 import threading
 import time
@@ -32,6 +31,7 @@ from std_srvs.srv import Empty, EmptyResponse
 from tf2_msgs.msg import TFMessage
 
 from path_planning.sim.params import SimError, SimParams, resolve_paths, robots_to_list
+from path_planning.ros.conversions import set_yaw, yaw_of
 from path_planning.sim.robot import LEFT_JOINT, RIGHT_JOINT, Pose2D
 from path_planning.world import WorldError
 
@@ -41,14 +41,6 @@ ODOM_COVARIANCE = [1e-3, 0, 0, 0, 0, 0,
                    0, 0, 0, 1e6, 0, 0,
                    0, 0, 0, 0, 1e6, 0,
                    0, 0, 0, 0, 0, 1e-3]
-
-
-def yaw_to_quaternion(yaw: float, q) -> None:
-    q.x, q.y, q.z, q.w = 0.0, 0.0, math.sin(yaw / 2.0), math.cos(yaw / 2.0)
-
-
-def quaternion_to_yaw(q) -> float:
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 
 
 def publisher(topic: str, msg_class, queue_size: Optional[int], **kw) -> rospy.Publisher:
@@ -163,7 +155,7 @@ class SimNode:
                           self.params.map_frame)
             return
         p = msg.pose.pose
-        self._requests.append(("teleport", name, Pose2D(p.position.x, p.position.y, quaternion_to_yaw(p.orientation)), None))
+        self._requests.append(("teleport", name, Pose2D(p.position.x, p.position.y, yaw_of(p.orientation)), None))
 
     def _on_reset(self, _req):
         done = threading.Event()
@@ -241,13 +233,13 @@ class SimNode:
         m = io.odom
         m.header.stamp = stamp
         m.pose.pose.position.x, m.pose.pose.position.y = o.pose.x, o.pose.y
-        yaw_to_quaternion(o.pose.yaw, m.pose.pose.orientation)
+        set_yaw(m.pose.pose.orientation, o.pose.yaw)
         m.twist.twist.linear.x, m.twist.twist.angular.z = o.v, o.w
         io.odom_pub.publish(m)
         m = io.truth
         m.header.stamp = stamp
         m.pose.pose.position.x, m.pose.pose.position.y, m.pose.pose.position.z = g.pose.x, g.pose.y, g.z
-        yaw_to_quaternion(g.pose.yaw, m.pose.pose.orientation)
+        set_yaw(m.pose.pose.orientation, g.pose.yaw)
         m.twist.twist.linear.x, m.twist.twist.angular.z = g.v, g.w
         io.truth_pub.publish(m)
         j = io.joints
@@ -258,12 +250,12 @@ class SimNode:
         tf = io.tf_odom
         tf.header.stamp = stamp
         tf.transform.translation.x, tf.transform.translation.y = o.pose.x, o.pose.y
-        yaw_to_quaternion(o.pose.yaw, tf.transform.rotation)
+        set_yaw(tf.transform.rotation, o.pose.yaw)
         corr = g.pose.compose(o.pose.inverse())  # perfect localization: map -> odom
         tm = io.tf_map
         tm.header.stamp = stamp
         tm.transform.translation.x, tm.transform.translation.y = corr.x, corr.y
-        yaw_to_quaternion(corr.yaw, tm.transform.rotation)
+        set_yaw(tm.transform.rotation, corr.yaw)
 
     # --- contacts ---------------------------------------------------------------------------
 

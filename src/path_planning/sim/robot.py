@@ -16,6 +16,7 @@ from typing import Optional, Tuple
 
 import numpy as np
 
+from path_planning.geometry import compose, inverse, wrap_angle
 from path_planning.sim.params import SimError
 
 LEFT_JOINT = "wheel_left_joint"
@@ -33,17 +34,13 @@ class Pose2D:
     yaw: float
 
     def compose(self, other: "Pose2D") -> "Pose2D":
-        c, s = math.cos(self.yaw), math.sin(self.yaw)
-        return Pose2D(self.x + c * other.x - s * other.y, self.y + s * other.x + c * other.y,
-                      wrap(self.yaw + other.yaw))
+        return Pose2D(*compose(self, other))
 
     def inverse(self) -> "Pose2D":
-        c, s = math.cos(self.yaw), math.sin(self.yaw)
-        return Pose2D(-c * self.x - s * self.y, s * self.x - c * self.y, wrap(-self.yaw))
+        return Pose2D(*inverse(self))
 
-
-def wrap(a: float) -> float:
-    return math.atan2(math.sin(a), math.cos(a))
+    def __getitem__(self, i: int) -> float:
+        return (self.x, self.y, self.yaw)[i]
 
 
 @dataclass(frozen=True)
@@ -173,7 +170,7 @@ class WheelOdometry:
 
     @property
     def pose(self) -> Pose2D:
-        return Pose2D(self.x, self.y, wrap(self.yaw))
+        return Pose2D(self.x, self.y, wrap_angle(self.yaw))
 
     def update(self, wheel_angles: Tuple[float, float]) -> Pose2D:
         """Integrate the wheel increments since the last call."""
@@ -190,5 +187,5 @@ class WheelOdometry:
         mid = self.yaw + dth / 2.0
         self.x += chord * math.cos(mid)
         self.y += chord * math.sin(mid)
-        self.yaw = wrap(self.yaw + dth)
+        self.yaw = wrap_angle(self.yaw + dth)
         return self.pose

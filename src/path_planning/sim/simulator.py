@@ -21,10 +21,11 @@ import numpy as np
 
 import pybullet as pb
 
+from path_planning.geometry import wrap_angle
 from path_planning.sim.lidar import LidarModel
 from path_planning.sim.params import RobotSpec, SimError, SimParams, SpawnError
 from path_planning.sim.robot import (LEFT_JOINT, RIGHT_JOINT, Pose2D, RobotGeometry, WheelOdometry,
-                                     read_geometry, urdf_for_pybullet, wrap)
+                                     read_geometry, urdf_for_pybullet)
 from path_planning.world import World, load_world
 
 # fixed links merged into their parents (2 moving links per robot instead of 7: twice as fast);
@@ -204,7 +205,7 @@ class Simulator:
                 mu = params.wheel_friction if link in joints else 0.0
                 pb.changeDynamics(body, link, lateralFriction=mu, rollingFriction=0.0, spinningFriction=0.0,
                                   physicsClientId=c)
-            spawn = Pose2D(spec.x, spec.y, wrap(spec.yaw))
+            spawn = Pose2D(spec.x, spec.y, wrap_angle(spec.yaw))
             odom = WheelOdometry(self.geometry, spawn, (0.0, 0.0), params.odom_noise,
                                  np.random.default_rng([params.seed, 2, i]))
             info = pb.getDynamicsInfo(body, -1, physicsClientId=c)
