@@ -13,8 +13,9 @@ import sys
 from typing import List, Optional
 
 from .collision import BoxChecker, CompositeChecker, GridChecker
-from .mapio import MapError, load_map
-from .params import ALGORITHMS, EXTRACTIONS, ParamError, PlannerParams, load_params, parse_region
+from .errors import PathPlanningError, report
+from .mapio import load_map
+from .params import ALGORITHMS, EXTRACTIONS, PlannerParams, load_params, parse_region
 from .planners import plan
 from .planners.result import PlanResult
 from .world import WorldError, build_world, package_root
@@ -127,9 +128,8 @@ def main(argv: Optional[List[str]] = None) -> int:
         else:
             checker = BoxChecker(world, params.clearance)
             shown = world
-    except (ParamError, WorldError, MapError, ValueError) as exc:
-        print(f"plan: error: {exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+    except PathPlanningError as exc:
+        return report("plan", exc)
 
     res = plan(shown, tuple(args.start), tuple(args.goal), params, checker=checker)
     if args.json:

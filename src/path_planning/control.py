@@ -26,6 +26,7 @@ from typing import Optional, Sequence, Tuple
 
 import numpy as np
 
+from path_planning.errors import ParamError
 from path_planning.geometry import point_to_polyline, wrap_angle
 V_MAX = 0.22   # m/s, TurtleBot3 Burger (thesis Table 1.1)
 W_MAX = 2.84   # rad/s
@@ -49,16 +50,16 @@ class ControllerParams:
         for f in fields(self):
             v = getattr(self, f.name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                raise ValueError(f"controller param {f.name}={v!r} must be a positive number")
+                raise ParamError(f"controller param {f.name}={v!r} must be a positive number")
         if self.v_ref > self.v_max:
-            raise ValueError(f"controller param v_ref={self.v_ref} must not exceed v_max={self.v_max}")
+            raise ParamError(f"controller param v_ref={self.v_ref} must not exceed v_max={self.v_max}")
 
     @classmethod
     def from_dict(cls, d: dict) -> "ControllerParams":
         known = {f.name for f in fields(cls)}
         unknown = sorted(set(d) - known)
         if unknown:
-            raise ValueError(f"unknown controller params {unknown}; known: {sorted(known)}")
+            raise ParamError(f"unknown controller params {unknown}; known: {sorted(known)}")
         return cls(**{k: float(v) for k, v in d.items()})
 
 

@@ -21,6 +21,7 @@ from typing import Dict, Optional, Sequence
 
 import numpy as np
 
+from path_planning.errors import ParamError
 from path_planning.geometry import closest_on_polyline, point_to_polyline
 
 @dataclass(frozen=True)
@@ -34,7 +35,7 @@ class CoordinationParams:
         for name in ("safe_distance", "stop_distance", "lookahead", "resolution"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0):
-                raise ValueError(f"coordination param {name}={v!r} must be a positive number")
+                raise ParamError(f"coordination param {name}={v!r} must be a positive number")
 
 
 @dataclass(frozen=True)

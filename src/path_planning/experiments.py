@@ -13,6 +13,7 @@ from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 
+from path_planning.errors import ParamError
 from path_planning.params import PlannerParams, load_params
 from path_planning.planners import make_checker, plan
 from path_planning.world import build_world, package_root
@@ -22,7 +23,7 @@ ROBOTS = ("r1", "r2")
 
 
 def load_pruebas(path: Optional[str] = None) -> dict:
-    return read_mapping(path or os.path.join(package_root(), "params", "pruebas.yaml"), ValueError, "tests file")
+    return read_mapping(path or os.path.join(package_root(), "params", "pruebas.yaml"), ParamError, "tests file")
 
 
 @dataclass
@@ -55,10 +56,10 @@ def prueba_queries(prueba: int, algorithm: str, draw: Sequence[int] = (4, 1, 7),
     ``draw``: Prueba 2's three menu digits; ``sigma``/``iterations``/``goals``: per-robot overrides
     (Prueba 3's menu asks them per robot; Prueba 1's asks the goals)."""
     if algorithm not in ("rrt", "prm"):
-        raise ValueError(f"algorithm {algorithm!r} must be rrt or prm")
+        raise ParamError(f"algorithm {algorithm!r} must be rrt or prm")
     pruebas = pruebas or load_pruebas()
     if prueba not in pruebas["pruebas"]:
-        raise ValueError(f"prueba {prueba!r} must be 1, 2 or 3")
+        raise ParamError(f"prueba {prueba!r} must be 1, 2 or 3")
     t = pruebas["pruebas"][prueba]
     out = []
     for r in ROBOTS:

@@ -28,11 +28,9 @@ from typing import Optional, Tuple
 import numpy as np
 import yaml
 
+from path_planning.errors import MapError
+
 MODES = ("trinary", "scale", "raw")
-
-
-class MapError(ValueError):
-    """A map YAML or image that cannot be used; the message names the file and the field."""
 
 
 @dataclass

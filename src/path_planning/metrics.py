@@ -61,8 +61,3 @@ def append_csv(path: str, records: Iterable[RunRecord]) -> None:
             w.writeheader()
         for r in records:
             w.writerow(r.to_dict())
-
-
-def read_csv(path: str) -> List[dict]:
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))

@@ -16,15 +16,12 @@ import os
 from dataclasses import dataclass, field, fields, replace
 from typing import Any, Mapping, Optional, Tuple
 
+from .errors import ParamError
 from .yamlfile import read_mapping
 
 ALGORITHMS = ("rrt", "prm", "visibility")
 EXTRACTIONS = ("astar", "thesis")
 SIGMA_RANGE = (0.1, 0.9)
-
-
-class ParamError(ValueError):
-    """An invalid planner parameter; the message names the key, the value and the accepted range."""
 
 
 def _num(name: str, value: Any, lo: float = -math.inf, hi: float = math.inf, *, integer: bool = False,

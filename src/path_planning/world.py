@@ -14,14 +14,11 @@ from typing import Dict, Iterable, List, Optional, Sequence, Tuple
 
 import numpy as np
 
+from path_planning.errors import WorldError
 from path_planning.geometry import wrap_angle
 from path_planning.yamlfile import read_mapping
 
 DEFAULT_BOUNDS = (-6.0, 6.0, -6.0, 6.0)
-
-
-class WorldError(ValueError):
-    """A world, obstacle file or obstacle set that cannot be used; the message names file and element."""
 
 
 @dataclass(frozen=True)

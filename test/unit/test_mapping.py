@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from path_planning.mapio import OccupancyGrid
-from path_planning.mapping.exploration import (DEFAULT_ROUTES, GrowthMonitor, RouteError, WaypointFollower,
+from path_planning.errors import ParamError
+from path_planning.mapping.exploration import (DEFAULT_ROUTES, GrowthMonitor, WaypointFollower,
                                                parse_routes, route_problems)
 from path_planning.mapping.grid import GridSpec, LogOddsGrid, SensorModel, trace_rays
 from path_planning.geometry import compose, inverse
@@ -262,9 +263,9 @@ def test_growth_monitor():
 
 def test_parse_routes_errors_name_the_robot_and_waypoint():
     assert parse_routes({"r1": [[0, 1], [2, 3]]}) == {"r1": ((0.0, 1.0), (2.0, 3.0))}
-    with pytest.raises(RouteError, match="'r1', waypoint 1"):
+    with pytest.raises(ParamError, match="'r1', waypoint 1"):
         parse_routes({"r1": [[0, 1], [2]]})
-    with pytest.raises(RouteError, match="r2"):
+    with pytest.raises(ParamError, match="r2"):
         parse_routes({"r2": []})
-    with pytest.raises(RouteError, match="mapping"):
+    with pytest.raises(ParamError, match="mapping"):
         parse_routes([[0, 1]])

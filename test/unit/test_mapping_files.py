@@ -113,9 +113,9 @@ def _script(root, name, *args):
 
 def test_map_server_script_exits_naming_a_missing_file(root, tmp_path):
     r = _script(root, "map_server", str(tmp_path / "nope.yaml"))
-    assert r.returncode == 1 and "nope.yaml" in r.stderr
+    assert r.returncode == 2 and "nope.yaml" in r.stderr
     r = _script(root, "map_server")
-    assert r.returncode == 1 and "usage" in r.stderr
+    assert r.returncode == 2 and "usage" in r.stderr
 
 
 def test_map_saver_script_rejects_bad_thresholds(root):

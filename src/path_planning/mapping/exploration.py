@@ -14,6 +14,7 @@ from collections import deque
 from dataclasses import dataclass
 from typing import Dict, List, Mapping, Optional, Sequence, Tuple
 
+from path_planning.errors import ParamError
 from path_planning.geometry import wrap_angle
 
 Point = Tuple[float, float]
@@ -30,26 +31,22 @@ DEFAULT_ROUTES: Dict[str, Tuple[Point, ...]] = {
 }
 
 
-class RouteError(ValueError):
-    """A route that cannot be used; the message names the robot and the waypoint."""
-
-
 def parse_routes(value, source: str = "routes") -> Dict[str, Tuple[Point, ...]]:
     """``{robot: [[x, y], ...]}`` → routes; errors name ``source``, the robot and the waypoint."""
     if not isinstance(value, Mapping) or not value:
-        raise RouteError(f"{source}: expected a mapping robot -> [[x, y], ...], got {value!r}")
+        raise ParamError(f"{source}: expected a mapping robot -> [[x, y], ...], got {value!r}")
     out = {}
     for name, pts in value.items():
         if not isinstance(pts, Sequence) or isinstance(pts, str) or not pts:
-            raise RouteError(f"{source}: route of '{name}' must be a non-empty list of [x, y], got {pts!r}")
+            raise ParamError(f"{source}: route of '{name}' must be a non-empty list of [x, y], got {pts!r}")
         route = []
         for k, p in enumerate(pts):
             try:
                 x, y = (float(v) for v in p)
             except (TypeError, ValueError):
-                raise RouteError(f"{source}: route of '{name}', waypoint {k}: {p!r} is not [x, y]") from None
+                raise ParamError(f"{source}: route of '{name}', waypoint {k}: {p!r} is not [x, y]") from None
             if not (math.isfinite(x) and math.isfinite(y)):
-                raise RouteError(f"{source}: route of '{name}', waypoint {k}: {p!r} is not finite")
+                raise ParamError(f"{source}: route of '{name}', waypoint {k}: {p!r} is not finite")
             route.append((x, y))
         out[str(name)] = tuple(route)
     return out
@@ -116,7 +113,7 @@ class GrowthMonitor:
 
     def __init__(self, window: float = 30.0, min_growth: float = 0.5):
         if window <= 0 or min_growth < 0:
-            raise ValueError(f"window {window} s must be > 0 and min_growth {min_growth} m² >= 0")
+            raise ParamError(f"window {window} s must be > 0 and min_growth {min_growth} m² >= 0")
         self.window = window
         self.min_growth = min_growth
         self.samples: deque = deque()

@@ -20,6 +20,7 @@ from typing import Optional, Sequence, Tuple
 
 import numpy as np
 
+from path_planning.errors import ParamError
 from path_planning.mapio import OccupancyGrid
 
 DIRECTION_BINS = 8  # 45° sectors of beam direction; a hit is recorded in its sector and both neighbours
@@ -42,20 +43,14 @@ class GridSpec:
 
     def __post_init__(self):
         if not (self.resolution > 0 and math.isfinite(self.resolution)):
-            raise ValueError(f"grid resolution {self.resolution!r} must be > 0 m")
+            raise ParamError(f"grid resolution {self.resolution!r} must be > 0 m")
         if self.width < 1 or self.height < 1:
-            raise ValueError(f"grid size {self.width}x{self.height} must be at least 1x1 cells")
+            raise ParamError(f"grid size {self.width}x{self.height} must be at least 1x1 cells")
 
     def to_cells(self, xy: np.ndarray) -> np.ndarray:
         """Continuous cell coordinates (u, v) of points (N, 2) in m; cell (i, j) spans [i, i+1) × [j, j+1)."""
         xy = np.asarray(xy, dtype=float)
         return (xy - np.asarray(self.origin)) / self.resolution
-
-    def cell_centres(self) -> Tuple[np.ndarray, np.ndarray]:
-        """(x, y) of every cell centre, each (height, width)."""
-        xs = self.origin[0] + self.resolution * (np.arange(self.width) + 0.5)
-        ys = self.origin[1] + self.resolution * (np.arange(self.height) + 0.5)
-        return np.meshgrid(xs, ys)
 
     def inside(self, i: np.ndarray, j: np.ndarray) -> np.ndarray:
         return (i >= 0) & (i < self.width) & (j >= 0) & (j < self.height)
@@ -74,11 +69,11 @@ class SensorModel:
 
     def __post_init__(self):
         if not (self.l_occ > 0 > self.l_free):
-            raise ValueError(f"l_occ {self.l_occ} must be > 0 and l_free {self.l_free} < 0")
+            raise ParamError(f"l_occ {self.l_occ} must be > 0 and l_free {self.l_free} < 0")
         if not (self.l_min < 0 < self.l_max):
-            raise ValueError(f"clamp [{self.l_min}, {self.l_max}] must contain 0")
+            raise ParamError(f"clamp [{self.l_min}, {self.l_max}] must contain 0")
         if not (0.0 < self.p_free < 0.5 < self.p_occupied < 1.0):
-            raise ValueError(f"need 0 < p_free {self.p_free} < 0.5 < p_occupied {self.p_occupied} < 1")
+            raise ParamError(f"need 0 < p_free {self.p_free} < 0.5 < p_occupied {self.p_occupied} < 1")
 
     @staticmethod
     def logit(p: float) -> float:

@@ -16,6 +16,7 @@ from typing import Optional, Sequence, Tuple
 
 import numpy as np
 
+from path_planning.errors import ParamError
 from path_planning.geometry import wrap_angle
 from path_planning.mapping.grid import LogOddsGrid, direction_bin
 
@@ -42,9 +43,9 @@ class MatcherConfig:
     def __post_init__(self):
         for name in ("search_xy", "search_yaw", "coarse_yaw_step", "sigma", "prior_xy", "prior_yaw"):
             if not getattr(self, name) > 0:
-                raise ValueError(f"matcher parameter '{name}' must be > 0, got {getattr(self, name)!r}")
+                raise ParamError(f"matcher parameter '{name}' must be > 0, got {getattr(self, name)!r}")
         if not 0 < self.p_random < 1:
-            raise ValueError(f"matcher parameter 'p_random' must be in (0, 1), got {self.p_random!r}")
+            raise ParamError(f"matcher parameter 'p_random' must be in (0, 1), got {self.p_random!r}")
 
 
 @dataclass(frozen=True)
@@ -60,6 +61,27 @@ class MatchResult:
         return self.accepted
 
 
+@dataclass(frozen=True)
+class _Window:
+    """A scan's likelihood field (sectors, h, w) of log-likelihoods, padded for the search, and its
+    end points (base frame) with their direction sectors."""
+
+    field: np.ndarray
+    origin: np.ndarray       # m, world position of field cell (0, 0)'s corner
+    res: float               # m per cell
+    n_xy: int                # translation window half width, cells
+    px: np.ndarray
+    py: np.ndarray
+    sector: np.ndarray
+
+    def to_field(self, x, y, yaw):
+        """Field-index coordinates (u, v) of every end point for base poses (x, y, yaw) (arrays)."""
+        c, s = np.cos(yaw)[..., None], np.sin(yaw)[..., None]
+        wx = x[..., None] + c * self.px - s * self.py
+        wy = y[..., None] + s * self.px + c * self.py
+        return (wx - self.origin[0]) / self.res - 0.5, (wy - self.origin[1]) / self.res - 0.5
+
+
 class CorrelativeMatcher:
     """Finds the scanner-origin pose that best explains a scan on a :class:`LogOddsGrid`."""
 
@@ -69,9 +91,32 @@ class CorrelativeMatcher:
     def match(self, grid: LogOddsGrid, guess: Sequence[float], ranges: np.ndarray, angles: np.ndarray,
               range_min: float, range_max: float,
               scan_offset: Sequence[float] = (0.0, 0.0, 0.0)) -> MatchResult:
-        """Correct the base pose ``guess`` (x, y, yaw); the scanner sits at ``scan_offset`` on the base."""
+        """Correct the base pose ``guess`` (x, y, yaw); the scanner sits at ``scan_offset`` on the base.
+
+        End points → likelihood window around them → coarse search (every heading, integer cell
+        shifts) → bilinear refinement → accepted if enough end points lie near the map."""
         cfg = self.config
         guess = tuple(float(v) for v in guess)
+        px, py, beam = self._end_points(ranges, angles, range_min, range_max, scan_offset)
+        n = int(px.size)
+        if n < cfg.min_points:
+            return MatchResult(guess, False, 0.0, n)
+        sector = direction_bin(guess[2] + scan_offset[2] + beam)  # the window changes the heading by < one sector
+        win = self._window(grid, guess, px, py, sector)
+        if win is None:
+            return MatchResult(guess, False, 0.0, n)
+        weight = cfg.effective_points / n
+        bx, by, bt = self._refine(win, guess, weight, self._coarse(win, guess, weight))
+        pose = (guess[0] + bx, guess[1] + by, wrap_angle(guess[2] + bt))
+        inliers = self._inlier_fraction(win, pose)
+        if inliers < cfg.min_inliers:
+            return MatchResult(guess, False, inliers, n)
+        return MatchResult(pose, True, inliers, n)
+
+    def _end_points(self, ranges, angles, range_min: float, range_max: float, scan_offset):
+        """The usable end points (x, y in the base frame) and their beam angles, evenly subsampled
+        to ``max_points``: in range, finite, not at grazing incidence."""
+        cfg = self.config
         r = np.asarray(ranges, dtype=float)
         a = np.asarray(angles, dtype=float)
         with np.errstate(invalid="ignore"):
@@ -80,13 +125,14 @@ class CorrelativeMatcher:
         idx = np.flatnonzero(use)
         if idx.size > cfg.max_points:
             idx = idx[np.linspace(0, idx.size - 1, cfg.max_points).round().astype(int)]
-        if idx.size < cfg.min_points:
-            return MatchResult(guess, False, 0.0, int(idx.size))
         r, a = r[idx], a[idx]
         ox, oy, oyaw = scan_offset
-        px = ox + r * np.cos(oyaw + a)  # end points in the base frame
-        py = oy + r * np.sin(oyaw + a)
-        sector = direction_bin(guess[2] + oyaw + a)  # the window changes the heading by < one sector
+        return ox + r * np.cos(oyaw + a), oy + r * np.sin(oyaw + a), a
+
+    def _window(self, grid: LogOddsGrid, guess, px, py, sector) -> Optional["_Window"]:
+        """The likelihood field around the end points at ``guess``, padded for the search; None when
+        the map there is still empty."""
+        cfg = self.config
         res = grid.spec.resolution
         n_xy = int(math.ceil(cfg.search_xy / res))
         pad = 2 * n_xy + 2
@@ -97,60 +143,63 @@ class CorrelativeMatcher:
                                                  (wx.max() + margin, wy.max() + margin), cfg.sigma, cfg.p_random)
         floor = math.log(cfg.p_random)
         if not np.any(field > floor + 1e-6):
-            return MatchResult(guess, False, 0.0, int(idx.size))
+            return None
         field = np.pad(field, ((0, 0), (pad, pad), (pad, pad)), constant_values=floor)
-        _, hp, wp = field.shape
-        org = np.array(grid.spec.origin) + res * (np.array([i0, j0]) - pad)
+        origin = np.array(grid.spec.origin) + res * (np.array([i0, j0]) - pad)
+        return _Window(field, origin, res, n_xy, px, py, sector)
 
-        def to_field(x, y, yaw):
-            """Field-index coordinates (u, v) of every end point for base poses (x, y, yaw) (arrays)."""
-            c, s = np.cos(yaw)[..., None], np.sin(yaw)[..., None]
-            wx = x[..., None] + c * px - s * py
-            wy = y[..., None] + s * px + c * py
-            return (wx - org[0]) / res - 0.5, (wy - org[1]) / res - 0.5
+    def _log_prior(self, dx, dy, dyaw):
+        cfg = self.config
+        return -0.5 * ((dx ** 2 + dy ** 2) / cfg.prior_xy ** 2 + (dyaw / cfg.prior_yaw) ** 2)
 
-        weight = cfg.effective_points / idx.size
-
-        def log_prior(dx, dy, dyaw):
-            return -0.5 * ((dx ** 2 + dy ** 2) / cfg.prior_xy ** 2 + (dyaw / cfg.prior_yaw) ** 2)
-
-        # Coarse: for each heading, rotate once; translations are integer index shifts.
+    def _coarse(self, win: "_Window", guess, weight: float) -> Tuple[float, float, float]:
+        """Best offset (dx, dy, dyaw) over the whole window: for each heading the scan is rotated
+        once, and translations are integer index shifts of the field."""
+        cfg = self.config
+        _, hp, wp = win.field.shape
+        n_xy = win.n_xy
         n_yaw = int(math.ceil(cfg.search_yaw / cfg.coarse_yaw_step))
         dyaw = cfg.coarse_yaw_step * np.arange(-n_yaw, n_yaw + 1)
-        u, v = to_field(np.full(dyaw.shape, guess[0]), np.full(dyaw.shape, guess[1]), guess[2] + dyaw)
+        u, v = win.to_field(np.full(dyaw.shape, guess[0]), np.full(dyaw.shape, guess[1]), guess[2] + dyaw)
         iu = np.clip(np.rint(u).astype(np.int64), n_xy, wp - 1 - n_xy)
         iv = np.clip(np.rint(v).astype(np.int64), n_xy, hp - 1 - n_xy)
-        base = sector[None, :] * (hp * wp) + iv * wp + iu                      # (A, M)
+        base = win.sector[None, :] * (hp * wp) + iv * wp + iu                  # (headings, points)
         sh = np.arange(-n_xy, n_xy + 1)
-        SY, SX = np.meshgrid(sh, sh, indexing="ij")
-        shifts = (SY * wp + SX).ravel()                                         # (K²,)
-        flat = field.reshape(-1)
-        score = flat[base[:, None, :] + shifts[None, :, None]].sum(axis=2)      # (A, K²)
-        DT = np.broadcast_to(dyaw[:, None], score.shape)
-        DX = np.broadcast_to(res * SX.ravel()[None, :], score.shape)
-        DY = np.broadcast_to(res * SY.ravel()[None, :], score.shape)
-        score = weight * score + log_prior(DX, DY, DT)
+        shift_y, shift_x = np.meshgrid(sh, sh, indexing="ij")
+        shifts = (shift_y * wp + shift_x).ravel()                               # (shifts,)
+        score = win.field.reshape(-1)[base[:, None, :] + shifts[None, :, None]].sum(axis=2)  # (headings, shifts)
+        off_yaw = np.broadcast_to(dyaw[:, None], score.shape)
+        off_x = np.broadcast_to(win.res * shift_x.ravel()[None, :], score.shape)
+        off_y = np.broadcast_to(win.res * shift_y.ravel()[None, :], score.shape)
+        score = weight * score + self._log_prior(off_x, off_y, off_yaw)
         best = np.unravel_index(int(np.argmax(score)), score.shape)
-        bx, by, bt = float(DX[best]), float(DY[best]), float(DT[best])
-        # Fine: bilinear interpolation on ever smaller steps around the best.
-        step_xy, step_yaw = res / 2.0, cfg.coarse_yaw_step / 2.0
+        return float(off_x[best]), float(off_y[best]), float(off_yaw[best])
+
+    def _refine(self, win: "_Window", guess, weight: float, best) -> Tuple[float, float, float]:
+        """Bilinear scoring on a 3×3×3 grid around ``best``, the step halving every round."""
+        cfg = self.config
+        bx, by, bt = best
+        step_xy, step_yaw = win.res / 2.0, cfg.coarse_yaw_step / 2.0
         o = np.array([-1.0, 0.0, 1.0])
         for _ in range(cfg.fine_steps):
-            FX, FY, FT = (g.ravel() for g in np.meshgrid(bx + step_xy * o, by + step_xy * o,
-                                                         bt + step_yaw * o, indexing="ij"))
-            s = self._score_bilinear(field, sector, *to_field(guess[0] + FX, guess[1] + FY, guess[2] + FT))
-            k = int(np.argmax(weight * s + log_prior(FX, FY, FT)))
-            bx, by, bt = float(FX[k]), float(FY[k]), float(FT[k])
+            cand_x, cand_y, cand_yaw = (g.ravel() for g in np.meshgrid(bx + step_xy * o, by + step_xy * o,
+                                                                       bt + step_yaw * o, indexing="ij"))
+            u, v = win.to_field(guess[0] + cand_x, guess[1] + cand_y, guess[2] + cand_yaw)
+            s = self._score_bilinear(win.field, win.sector, u, v)
+            k = int(np.argmax(weight * s + self._log_prior(cand_x, cand_y, cand_yaw)))
+            bx, by, bt = float(cand_x[k]), float(cand_y[k]), float(cand_yaw[k])
             step_xy, step_yaw = step_xy / 2.0, step_yaw / 2.0
-        pose = (guess[0] + bx, guess[1] + by, wrap_angle(guess[2] + bt))
-        u, v = to_field(np.array(pose[0]), np.array(pose[1]), np.array(pose[2]))
+        return bx, by, bt
+
+    def _inlier_fraction(self, win: "_Window", pose) -> float:
+        """Share of end points within 2σ of the map at ``pose``."""
+        p_random = self.config.p_random
+        _, hp, wp = win.field.shape
+        u, v = win.to_field(np.array(pose[0]), np.array(pose[1]), np.array(pose[2]))
         iu = np.clip(np.rint(u).astype(np.int64), 0, wp - 1)
         iv = np.clip(np.rint(v).astype(np.int64), 0, hp - 1)
-        inlier_level = math.log(cfg.p_random + (1 - cfg.p_random) * math.exp(-2.0))  # within 2σ
-        inliers = float(np.mean(field[sector, iv, iu] >= inlier_level))
-        if inliers < cfg.min_inliers:
-            return MatchResult(guess, False, inliers, int(idx.size))
-        return MatchResult(pose, True, inliers, int(idx.size))
+        inlier_level = math.log(p_random + (1 - p_random) * math.exp(-2.0))
+        return float(np.mean(win.field[win.sector, iv, iu] >= inlier_level))
 
     def _not_grazing(self, r: np.ndarray, a: np.ndarray, use: np.ndarray) -> np.ndarray:
         """True for end points whose surface (through both neighbouring end points, beams in angle

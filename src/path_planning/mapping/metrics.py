@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.ndimage import binary_dilation, binary_erosion
 
+from path_planning.errors import MapError
 from path_planning.mapio import OccupancyGrid
 from path_planning.world import World
 
@@ -38,7 +39,7 @@ class MapQuality:
 def wall_raster(world: World, like: OccupancyGrid) -> np.ndarray:
     """bool (height, width): cells of ``like``'s grid whose centre is inside one of ``world``'s walls."""
     if abs(like.origin[2]) > 1e-9:
-        raise ValueError(f"map {like.source or ''} has a rotated origin (yaw {like.origin[2]}); not supported")
+        raise MapError(f"map {like.source or ''} has a rotated origin (yaw {like.origin[2]}); not supported")
     res, (ox, oy) = like.resolution, like.origin[:2]
     xs = ox + res * (np.arange(like.width) + 0.5)
     ys = oy + res * (np.arange(like.height) + 0.5)

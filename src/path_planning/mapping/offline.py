@@ -13,6 +13,7 @@ from typing import Dict, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
+from path_planning.errors import ParamError
 from path_planning.mapping.exploration import (DEFAULT_ROUTES, FollowerConfig, GrowthMonitor,
                                                WaypointFollower)
 from path_planning.geometry import wrap_angle
@@ -45,7 +46,7 @@ def map_world(sim_params, mapper_config: MapperConfig = MapperConfig(),
     from path_planning.sim import Simulator, resolve_paths
 
     if pose_source not in ("truth", "odom"):
-        raise ValueError(f"pose_source '{pose_source}' must be 'truth' or 'odom'")
+        raise ParamError(f"pose_source '{pose_source}' must be 'truth' or 'odom'")
     params = resolve_paths(sim_params)
     start = time.perf_counter()
     with Simulator(params) as sim:

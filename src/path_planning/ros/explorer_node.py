@@ -16,8 +16,9 @@ import rospy
 from geometry_msgs.msg import PoseStamped, Twist
 from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 
-from path_planning.mapio import MapError, save_map
-from path_planning.mapping.exploration import (DEFAULT_ROUTES, GrowthMonitor, RouteError, WaypointFollower,
+from path_planning.errors import MapError, ParamError, PathPlanningError, report
+from path_planning.mapio import save_map
+from path_planning.mapping.exploration import (DEFAULT_ROUTES, GrowthMonitor, WaypointFollower,
                                                parse_routes)
 from path_planning.ros.map_msgs import from_msg
 from path_planning.ros.conversions import pose2d_of
@@ -30,7 +31,7 @@ class ExplorerNode:
         routes = parse_routes(raw, "~routes") if raw else DEFAULT_ROUTES
         missing = [r for r in self.robots if r not in routes]
         if missing:
-            raise RouteError(f"~routes has no route for robot(s) {', '.join(missing)}")
+            raise ParamError(f"~routes has no route for robot(s) {', '.join(missing)}")
         self.growth = GrowthMonitor(float(rospy.get_param("~growth_window", 30.0)),
                                     float(rospy.get_param("~min_growth", 0.5)))
         self.max_time = float(rospy.get_param("~max_time", 600.0))
@@ -95,7 +96,6 @@ def main(argv=None):
     rospy.init_node("explorer")
     try:
         ExplorerNode()
-    except (RouteError, ValueError) as exc:
-        rospy.logfatal("explorer: %s", exc)
-        sys.exit(2)
+    except PathPlanningError as exc:
+        sys.exit(report("explorer", exc, rospy.logfatal))
     rospy.spin()

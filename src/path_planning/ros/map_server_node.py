@@ -14,7 +14,8 @@ from nav_msgs.msg import MapMetaData
 from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 from nav_msgs.srv import GetMap, GetMapResponse
 
-from path_planning.mapio import MapError, load_map
+from path_planning.errors import EXIT_INPUT, PathPlanningError, report
+from path_planning.mapio import load_map
 from path_planning.ros.map_msgs import metadata, to_msg
 
 USAGE = "usage: map_server <map.yaml>   (private param ~frame_id, default 'map')"
@@ -42,12 +43,11 @@ def main(argv=None):
     args = rospy.myargv(argv if argv is not None else sys.argv)[1:]
     if len(args) != 1 or args[0].startswith("-"):
         print(USAGE, file=sys.stderr)
-        sys.exit(1)
+        sys.exit(EXIT_INPUT)
     try:
         grid = load_map(args[0])  # before init_node: a bad file fails even without a master
-    except MapError as exc:
-        print(f"map_server: {exc}", file=sys.stderr)
-        sys.exit(1)
+    except PathPlanningError as exc:
+        sys.exit(report("map_server", exc))
     rospy.init_node("map_server")
     MapServerNode(grid)
     rospy.spin()

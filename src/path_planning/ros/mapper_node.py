@@ -18,6 +18,7 @@ from nav_msgs.msg import MapMetaData
 from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 from sensor_msgs.msg import LaserScan
 
+from path_planning.errors import PathPlanningError, report
 from path_planning.geometry import compose, inverse
 from path_planning.mapping.mapper import MapperConfig, MultiRobotMapper
 from path_planning.ros.conversions import pose2d_of, set_yaw
@@ -114,7 +115,6 @@ def main(argv=None):
     rospy.init_node("mapper")
     try:
         MapperNode()
-    except ValueError as exc:
-        rospy.logfatal("mapper: %s", exc)
-        sys.exit(2)
+    except PathPlanningError as exc:
+        sys.exit(report("mapper", exc, rospy.logfatal))
     rospy.spin()

@@ -14,6 +14,8 @@ import time
 import rospy
 from std_msgs.msg import String
 
+from path_planning.errors import ParamError, report
+
 
 class MonitorNode:
     def __init__(self):
@@ -60,6 +62,5 @@ class MonitorNode:
 def main():
     rospy.init_node("monitor")
     if not rospy.has_param("~output"):
-        rospy.logfatal("monitor: ~output (the JSON file to write) is required")
-        sys.exit(2)
+        sys.exit(report("monitor", ParamError("~output (the JSON file to write) is required"), rospy.logfatal))
     sys.exit(MonitorNode().run())

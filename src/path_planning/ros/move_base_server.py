@@ -23,16 +23,13 @@ from geometry_msgs.msg import PoseStamped
 from move_base_msgs.msg import MoveBaseAction, MoveBaseFeedback, MoveBaseResult
 from nav_msgs.srv import GetPlan, GetPlanResponse
 
+from path_planning.errors import GoalError
 from path_planning.mission import State
 from path_planning.planners import plan
 from path_planning.ros.conversions import set_yaw
 
 TF_ERRORS = (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException,
              tf2_ros.InvalidArgumentException)
-
-
-class GoalError(ValueError):
-    """A goal or plan request that cannot be used; the message says which field and why."""
 
 
 def _finite_fields(ps: PoseStamped, what: str) -> None:

@@ -33,19 +33,16 @@ from path_planning.control import ControllerParams
 from path_planning.coordination import CoordinationParams, Peer
 from path_planning.metrics import append_csv
 from path_planning.mission import Mission, State
-from path_planning.params import ParamError, PlannerParams, load_params
+from path_planning.errors import ParamError, PathPlanningError, report
+from path_planning.params import PlannerParams, load_params
 from path_planning.planners.result import PlanResult
 from path_planning.ros import markers as mk
 from path_planning.ros.conversions import path_msg, path_points, pose2d_of
 from path_planning.ros.move_base_server import MoveBaseServer
-from path_planning.world import WorldError, build_world, package_root
+from path_planning.world import build_world, package_root
 
 PLANNER_KEYS = ("algorithm", "iterations", "sigma", "seed", "clearance", "extraction", "smooth",
                 "neighbours", "region", "goal_bias", "goal_radius", "sample_clearance", "early_stop")
-
-
-class ConfigError(ValueError):
-    """A node parameter that cannot be used; the message names it and the fix."""
 
 
 class PlannerNode:
@@ -72,7 +69,7 @@ class PlannerNode:
         try:
             controller = ControllerParams.from_dict(ctrl) if ctrl else ControllerParams()
         except ValueError as exc:
-            raise ConfigError(f"~controller: {exc}") from None
+            raise ParamError(f"~controller: {exc}") from None
         self.mission = Mission(self.robot, world, self.params, priority=self.robots.index(self.robot),
                                controller=controller, coordination=CoordinationParams(),
                                retries=int(rospy.get_param("~retries", 2)),
@@ -112,14 +109,11 @@ class PlannerNode:
     # -- parameters --------------------------------------------------------------------------------------
     def _planner_params(self) -> PlannerParams:
         path = rospy.get_param("~params_file", "") or None
-        try:
-            base = load_params(path)
-            overrides = {k: rospy.get_param("~" + k) for k in PLANNER_KEYS if rospy.has_param("~" + k)}
-            if overrides.get("seed") in ("", "none", "None"):
-                overrides["seed"] = None
-            return base.with_overrides(**overrides)
-        except ParamError as exc:
-            raise ConfigError(str(exc)) from None
+        base = load_params(path)
+        overrides = {k: rospy.get_param("~" + k) for k in PLANNER_KEYS if rospy.has_param("~" + k)}
+        if overrides.get("seed") in ("", "none", "None"):
+            overrides["seed"] = None
+        return base.with_overrides(**overrides)
 
     def _parse_goal(self, value) -> np.ndarray:
         if isinstance(value, str):
@@ -127,9 +121,9 @@ class PlannerNode:
         try:
             g = np.array([float(v) for v in value], dtype=float)
         except (TypeError, ValueError):
-            raise ConfigError(f"~goal={value!r} must be two numbers, e.g. [-2.5, -0.5]") from None
+            raise ParamError(f"~goal={value!r} must be two numbers, e.g. [-2.5, -0.5]") from None
         if g.shape != (2,) or not np.all(np.isfinite(g)):
-            raise ConfigError(f"~goal={value!r} must be two numbers, e.g. [-2.5, -0.5]")
+            raise ParamError(f"~goal={value!r} must be two numbers, e.g. [-2.5, -0.5]")
         return g
 
     # -- callbacks -----------------------------------------------------------------------------------------
@@ -297,9 +291,8 @@ def main():
     rospy.init_node("planner")
     try:
         node = PlannerNode()
-    except (ConfigError, WorldError, ParamError) as exc:
-        rospy.logfatal("%s planner: bad parameter: %s", rospy.get_namespace().strip("/") or "?", exc)
-        sys.exit(2)
+    except PathPlanningError as exc:
+        sys.exit(report(f"{rospy.get_namespace().strip('/') or '?'} planner", exc, rospy.logfatal))
     try:
         node.spin()
     except rospy.ROSInterruptException:

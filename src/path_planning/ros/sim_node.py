@@ -30,10 +30,10 @@ from sensor_msgs.msg import JointState, LaserScan
 from std_srvs.srv import Empty, EmptyResponse
 from tf2_msgs.msg import TFMessage
 
-from path_planning.sim.params import SimError, SimParams, resolve_paths, robots_to_list
+from path_planning.errors import PathPlanningError, SimError, report
+from path_planning.sim.params import SimParams, resolve_paths, robots_to_list
 from path_planning.ros.conversions import set_yaw, yaw_of
 from path_planning.sim.robot import LEFT_JOINT, RIGHT_JOINT, Pose2D
-from path_planning.world import WorldError
 
 ODOM_COVARIANCE = [1e-3, 0, 0, 0, 0, 0,
                    0, 1e-3, 0, 0, 0, 0,
@@ -283,9 +283,8 @@ def main(argv=None) -> None:
         params = read_params()
         from path_planning.sim.simulator import Simulator  # pybullet loads here
         sim = Simulator(params)
-    except (WorldError, SimError) as exc:
-        rospy.logfatal("sim: %s", exc)
-        sys.exit(1)
+    except PathPlanningError as exc:
+        sys.exit(report("sim", exc, rospy.logfatal))
     except ImportError as exc:
         rospy.logfatal("sim: %s (pybullet comes with the package's venv: make setup; source env.sh)", exc)
         sys.exit(1)

@@ -10,7 +10,8 @@ import rospy
 from visualization_msgs.msg import MarkerArray
 
 from path_planning.ros.markers import marker_array, world_markers
-from path_planning.world import WorldError, build_world
+from path_planning.errors import PathPlanningError, report
+from path_planning.world import build_world
 
 
 class WorldMarkersNode:
@@ -32,7 +33,6 @@ def main(argv=None):
     rospy.init_node("world_markers")
     try:
         WorldMarkersNode()
-    except WorldError as exc:
-        rospy.logfatal("world_markers: %s", exc)
-        sys.exit(2)
+    except PathPlanningError as exc:
+        sys.exit(report("world_markers", exc, rospy.logfatal))
     rospy.spin()

@@ -3,8 +3,8 @@
 ROS-free (the ROS node is ``path_planning.ros.sim_node``). pybullet is imported only by
 ``path_planning.sim.simulator``; ``params``, ``robot`` and ``lidar`` need numpy alone.
 """
-from path_planning.sim.params import (DEFAULT_ROBOTS, ParamError, RobotSpec, SimError, SimParams,
-                                      SpawnError, resolve_paths)
+from path_planning.errors import ParamError, SimError, SpawnError
+from path_planning.sim.params import DEFAULT_ROBOTS, RobotSpec, SimParams, resolve_paths
 from path_planning.sim.robot import Pose2D
 
 __all__ = ["DEFAULT_ROBOTS", "ParamError", "Pose2D", "RobotSpec", "SimError", "SimParams", "SpawnError",

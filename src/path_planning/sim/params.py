@@ -9,17 +9,7 @@ import re
 from dataclasses import dataclass, fields, replace
 from typing import Any, Mapping, Optional, Sequence, Tuple
 
-
-class SimError(ValueError):
-    """Base of the simulator's errors; the message names the file, robot or parameter."""
-
-
-class ParamError(SimError):
-    """A parameter that is unknown, of the wrong type or out of range."""
-
-
-class SpawnError(SimError):
-    """A robot whose spawn (or teleport) pose overlaps a wall or another robot."""
+from path_planning.errors import ParamError
 
 
 _NAME_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
@@ -112,9 +102,6 @@ class SimParams:
     def dt(self) -> float:
         """Physics step, s."""
         return 1.0 / self.physics_rate
-
-    def with_(self, **changes) -> "SimParams":
-        return replace(self, **changes)
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> "SimParams":

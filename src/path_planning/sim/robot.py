@@ -17,7 +17,7 @@ from typing import Optional, Tuple
 import numpy as np
 
 from path_planning.geometry import compose, inverse, wrap_angle
-from path_planning.sim.params import SimError
+from path_planning.errors import SimError
 
 LEFT_JOINT = "wheel_left_joint"
 RIGHT_JOINT = "wheel_right_joint"

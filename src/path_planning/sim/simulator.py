@@ -23,7 +23,8 @@ import pybullet as pb
 
 from path_planning.geometry import wrap_angle
 from path_planning.sim.lidar import LidarModel
-from path_planning.sim.params import RobotSpec, SimError, SimParams, SpawnError
+from path_planning.errors import SimError, SpawnError
+from path_planning.sim.params import RobotSpec, SimParams
 from path_planning.sim.robot import (LEFT_JOINT, RIGHT_JOINT, Pose2D, RobotGeometry, WheelOdometry,
                                      read_geometry, urdf_for_pybullet)
 from path_planning.world import World, load_world
@@ -93,10 +94,6 @@ class SimState:
             if r.name == name:
                 return r
         raise KeyError(name)
-
-    @property
-    def contacts_changed(self) -> bool:
-        return any(r.new_contacts for r in self.robots)
 
 
 @dataclass
@@ -263,9 +260,6 @@ class Simulator:
     @property
     def client_id(self) -> int:
         return self._cid
-
-    def spawn_pose(self, name: str) -> Pose2D:
-        return self._robot(name).spawn
 
     def _robot(self, name: str) -> _Robot:
         try:
