@@ -23,6 +23,7 @@ catkin_install_python(PROGRAMS
   scripts/run_monitor
   scripts/sim_node
   scripts/world_markers
+  scripts/world_info
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 
@@ -51,4 +52,17 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/sim_multi.test)
   add_rostest(test/sim_sensors.test)
   add_rostest(test/world_markers.test)
+  # The stock TurtleBot3 worlds are third-party test data outside the package: where they are found
+  # (PATH_PLANNING_SHARED, /work/shared, the repo's ../shared), their rostest runs; elsewhere it is skipped.
+  set(TB3_DATA "")
+  foreach(dir "$ENV{PATH_PLANNING_SHARED}" "/work/shared" "${CMAKE_CURRENT_SOURCE_DIR}/../shared")
+    if(NOT TB3_DATA AND NOT dir STREQUAL "" AND EXISTS "${dir}/testdata/turtlebot3/worlds/turtlebot3_world.world")
+      get_filename_component(TB3_DATA "${dir}/testdata/turtlebot3" ABSOLUTE)
+    endif()
+  endforeach()
+  if(TB3_DATA)
+    add_rostest(test/tb3_world.test ARGS tb3:=${TB3_DATA})
+  else()
+    message(STATUS "shared/testdata/turtlebot3 not found: test/tb3_world.test is skipped")
+  endif()
 endif()

@@ -31,9 +31,10 @@ from std_srvs.srv import Empty, EmptyResponse
 from tf2_msgs.msg import TFMessage
 
 from path_planning.errors import PathPlanningError, SimError, report
-from path_planning.sim.params import SimParams, resolve_paths, robots_to_list
 from path_planning.ros.conversions import set_yaw, yaw_of
+from path_planning.sim.params import SimParams, resolve_paths, robots_to_list
 from path_planning.sim.robot import LEFT_JOINT, RIGHT_JOINT, Pose2D
+from path_planning.world import load_world
 
 ODOM_COVARIANCE = [1e-3, 0, 0, 0, 0, 0,
                    0, 1e-3, 0, 0, 0, 0,
@@ -282,7 +283,7 @@ def main(argv=None) -> None:
     try:
         params = read_params()
         from path_planning.sim.simulator import Simulator  # pybullet loads here
-        sim = Simulator(params)
+        sim = Simulator(params, load_world(params.world, warn=rospy.logwarn))
     except PathPlanningError as exc:
         sys.exit(report("sim", exc, rospy.logfatal))
     except ImportError as exc:
