@@ -16,13 +16,14 @@ import sys
 from typing import List, Optional
 
 from .collision import BoxChecker, CompositeChecker, GridChecker, exact_checker
-from .mapio import MapError, load_map
+from .errors import ParamError, PathPlanningError, WorldError, report
+from .mapio import load_map
 import yaml
 
-from .params import CLOCKS, EXTRACTIONS, ParamError, PlannerParams, load_params, parse_region
+from .params import CLOCKS, EXTRACTIONS, PlannerParams, load_params, parse_region
 from .planners import plan, registry
 from .planners.result import PlanResult
-from .world import WorldError, build_world, package_root
+from .world import build_world, package_root
 
 EXIT_FOUND, EXIT_NO_PATH, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -188,9 +189,8 @@ def main(argv: Optional[List[str]] = None) -> int:
         else:
             checker = exact_checker(world, params.clearance)
             shown = world
-    except (ParamError, WorldError, MapError, ValueError) as exc:
-        print(f"plan: error: {exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+    except PathPlanningError as exc:
+        return report("plan", exc)
 
     res = plan(shown, tuple(args.start), tuple(args.goal), params, checker=checker)
     if args.json:

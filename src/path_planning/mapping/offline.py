@@ -13,9 +13,11 @@ from typing import Dict, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
+from path_planning.errors import ParamError
 from path_planning.mapping.exploration import (DEFAULT_ROUTES, FollowerConfig, GrowthMonitor,
                                                WaypointFollower)
-from path_planning.mapping.mapper import MapperConfig, MultiRobotMapper, wrap
+from path_planning.geometry import wrap_angle
+from path_planning.mapping.mapper import MapperConfig, MultiRobotMapper
 
 
 @dataclass
@@ -44,7 +46,7 @@ def map_world(sim_params, mapper_config: MapperConfig = MapperConfig(),
     from path_planning.sim import Simulator, resolve_paths
 
     if pose_source not in ("truth", "odom"):
-        raise ValueError(f"pose_source '{pose_source}' must be 'truth' or 'odom'")
+        raise ParamError(f"pose_source '{pose_source}' must be 'truth' or 'odom'")
     params = resolve_paths(sim_params)
     start = time.perf_counter()
     with Simulator(params) as sim:
@@ -78,7 +80,7 @@ def map_world(sim_params, mapper_config: MapperConfig = MapperConfig(),
                     scans += 1
                     truth = sim.truth(rs.name).pose
                     errors[rs.name].append(float(np.hypot(est[0] - truth.x, est[1] - truth.y)))
-                    heading[rs.name].append(wrap(est[2] - truth.yaw))
+                    heading[rs.name].append(wrap_angle(est[2] - truth.yaw))
                 if growth is not None and growth.update(state.time, mapper.grid.known_area()):
                     stopped = True
                     break

@@ -8,7 +8,6 @@ Params: ``~robots``, ``~routes`` ({robot: [[x, y], ...]}, default: the routes fo
 """
 from __future__ import annotations
 
-import math
 import os
 import sys
 import threading
@@ -17,10 +16,12 @@ import rospy
 from geometry_msgs.msg import PoseStamped, Twist
 from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 
-from path_planning.mapio import MapError, save_map
-from path_planning.mapping.exploration import (DEFAULT_ROUTES, GrowthMonitor, RouteError, WaypointFollower,
+from path_planning.errors import MapError, ParamError, PathPlanningError, report
+from path_planning.mapio import save_map
+from path_planning.mapping.exploration import (DEFAULT_ROUTES, GrowthMonitor, WaypointFollower,
                                                parse_routes)
 from path_planning.ros.map_msgs import from_msg
+from path_planning.ros.conversions import pose2d_of
 
 
 class ExplorerNode:
@@ -30,7 +31,7 @@ class ExplorerNode:
         routes = parse_routes(raw, "~routes") if raw else DEFAULT_ROUTES
         missing = [r for r in self.robots if r not in routes]
         if missing:
-            raise RouteError(f"~routes has no route for robot(s) {', '.join(missing)}")
+            raise ParamError(f"~routes has no route for robot(s) {', '.join(missing)}")
         self.growth = GrowthMonitor(float(rospy.get_param("~growth_window", 30.0)),
                                     float(rospy.get_param("~min_growth", 0.5)))
         self.max_time = float(rospy.get_param("~max_time", 600.0))
@@ -49,11 +50,9 @@ class ExplorerNode:
     def on_pose(self, msg: PoseStamped, robot: str) -> None:
         if self.done:
             return
-        q = msg.pose.orientation
-        yaw = math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
         f = self.followers[robot]
         before = f.index
-        v, w = f.command((msg.pose.position.x, msg.pose.position.y, yaw))
+        v, w = f.command(pose2d_of(msg))
         if f.index != before:
             rospy.loginfo("explorer: %s reached waypoint %d/%d", robot, f.index, len(f.route))
         cmd = Twist()
@@ -97,7 +96,6 @@ def main(argv=None):
     rospy.init_node("explorer")
     try:
         ExplorerNode()
-    except (RouteError, ValueError) as exc:
-        rospy.logfatal("explorer: %s", exc)
-        sys.exit(2)
+    except PathPlanningError as exc:
+        sys.exit(report("explorer", exc, rospy.logfatal))
     rospy.spin()

@@ -17,6 +17,7 @@ from nav_msgs.msg import Path
 from std_msgs.msg import String
 
 from path_planning.coordination import Peer
+from path_planning.ros.conversions import path_points
 
 
 def fleet_robots(robot: str) -> List[str]:
@@ -50,7 +51,7 @@ class FleetPeers:
                 rospy.Subscriber(f"/{other}/planner/status", String, self._on_status, callback_args=other, queue_size=5)
 
     def _on_path(self, msg: Path, name: str):
-        self.paths[name] = np.array([[p.pose.position.x, p.pose.position.y] for p in msg.poses]).reshape(-1, 2)
+        self.paths[name] = path_points(msg)
 
     def _on_status(self, msg: String, name: str):
         try:

@@ -22,10 +22,12 @@ import numpy as np
 
 import pybullet as pb
 
+from path_planning.geometry import wrap_angle
 from path_planning.sim.lidar import LidarModel
-from path_planning.sim.params import RobotSpec, SimError, SimParams, SpawnError
+from path_planning.errors import SimError, SpawnError
+from path_planning.sim.params import RobotSpec, SimParams
 from path_planning.sim.robot import (LEFT_JOINT, RIGHT_JOINT, Pose2D, RobotGeometry, WheelOdometry,
-                                     read_geometry, urdf_for_pybullet, wrap)
+                                     read_geometry, urdf_for_pybullet)
 from path_planning.footprint import Solid
 from path_planning.sdf import pose_matrix
 from path_planning.world import World, load_world
@@ -96,10 +98,6 @@ class SimState:
             if r.name == name:
                 return r
         raise KeyError(name)
-
-    @property
-    def contacts_changed(self) -> bool:
-        return any(r.new_contacts for r in self.robots)
 
 
 @dataclass
@@ -236,7 +234,7 @@ class Simulator:
             mu = params.wheel_friction if link in joints else 0.0
             pb.changeDynamics(body, link, lateralFriction=mu, rollingFriction=0.0, spinningFriction=0.0,
                               physicsClientId=c)
-        spawn = Pose2D(spec.x, spec.y, wrap(spec.yaw))
+        spawn = Pose2D(spec.x, spec.y, wrap_angle(spec.yaw))
         odom = WheelOdometry(self.geometry, spawn, (0.0, 0.0), params.odom_noise,
                              np.random.default_rng([params.seed, 2, i]))
         info = pb.getDynamicsInfo(body, -1, physicsClientId=c)
@@ -295,9 +293,6 @@ class Simulator:
     @property
     def client_id(self) -> int:
         return self._cid
-
-    def spawn_pose(self, name: str) -> Pose2D:
-        return self._robot(name).spawn
 
     def _robot(self, name: str) -> _Robot:
         try:
