@@ -65,6 +65,7 @@
     </rosparam>
   </node>
 
+  <!-- every robot's topics, whatever the fleet (a regex, not a list of names) -->
   <node if="$(arg record)" pkg="rosbag" type="record" name="record"
-        args="-O $(arg bag) /tf /tf_static /map /map_metadata /r1/planner/markers /r2/planner/markers /r1/plan /r2/plan /r1/odom /r2/odom /r1/scan /r2/scan /r1/planner/result /r2/planner/result /r1/joint_states /r2/joint_states /sim/contacts"/>
+        args="-O $(arg bag) -e '/(tf|tf_static|map|map_metadata|sim/contacts)|/[A-Za-z][A-Za-z0-9_]*/(planner/markers|planner/result|plan|odom|scan|joint_states)'"/>
 </launch>
