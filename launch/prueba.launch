@@ -18,6 +18,8 @@
   <arg name="sigma_r2" default="0.7" doc="r2's RRT step, m"/>
   <arg name="iterations_r1" default="1000" doc="r1's sample budget"/>
   <arg name="iterations_r2" default="1000" doc="r2's sample budget"/>
+  <arg name="early_stop_r1" default="" doc="r1's PRM stopping rule near the goal (false: all n samples, Prueba 3); empty: planner.yaml's"/>
+  <arg name="early_stop_r2" default="" doc="r2's PRM stopping rule near the goal; empty: planner.yaml's"/>
   <arg name="retries" default="2" doc="replanning attempts after 'no path' (0: the thesis's single attempt)"/>
   <arg name="run_id" default="" doc="label in results/runs.csv"/>
   <arg name="results_dir" default="" doc="where runs.csv goes"/>
@@ -40,6 +42,8 @@
     <arg name="sigma_r2" value="$(arg sigma_r2)"/>
     <arg name="iterations_r1" value="$(arg iterations_r1)"/>
     <arg name="iterations_r2" value="$(arg iterations_r2)"/>
+    <arg name="early_stop_r1" value="$(arg early_stop_r1)"/>
+    <arg name="early_stop_r2" value="$(arg early_stop_r2)"/>
     <arg name="retries" value="$(arg retries)"/>
     <arg name="run_id" value="$(arg run_id)"/>
     <arg name="results_dir" value="$(arg results_dir)"/>
@@ -61,6 +65,7 @@
     </rosparam>
   </node>
 
+  <!-- every robot's topics, whatever the fleet (a regex, not a list of names) -->
   <node if="$(arg record)" pkg="rosbag" type="record" name="record"
-        args="-O $(arg bag) /tf /tf_static /map /map_metadata /r1/planner/markers /r2/planner/markers /r1/plan /r2/plan /r1/odom /r2/odom /r1/scan /r2/scan /r1/planner/result /r2/planner/result /r1/joint_states /r2/joint_states /sim/contacts"/>
+        args="-O $(arg bag) -e '/(tf|tf_static|map|map_metadata|sim/contacts)|/[A-Za-z][A-Za-z0-9_]*/(planner/markers|planner/result|plan|odom|scan|joint_states)'"/>
 </launch>

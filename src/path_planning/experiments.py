@@ -13,6 +13,7 @@ from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 
+from path_planning.errors import ParamError
 from path_planning.params import PlannerParams, load_params
 from path_planning.planners import make_checker, plan, registry
 from path_planning.world import build_world, package_root
@@ -22,7 +23,7 @@ ROBOTS = ("r1", "r2")
 
 
 def load_pruebas(path: Optional[str] = None) -> dict:
-    return read_mapping(path or os.path.join(package_root(), "params", "pruebas.yaml"), ValueError, "tests file")
+    return read_mapping(path or os.path.join(package_root(), "params", "pruebas.yaml"), ParamError, "tests file")
 
 
 @dataclass
@@ -36,11 +37,14 @@ class RobotQuery:
     algorithm: str
     sigma: Optional[float] = None
     iterations: int = 1000
+    early_stop: bool = True      # PRM's 1 m stopping rule; the thesis's Prueba 3 ran without it
 
     def params(self, base: PlannerParams, seed: int) -> PlannerParams:
         kw = {"algorithm": self.algorithm, "iterations": self.iterations, "seed": seed}
         if self.sigma is not None:
             kw["sigma"] = self.sigma
+        if self.algorithm == "prm":
+            kw["early_stop"] = self.early_stop
         return base.with_overrides(**kw)
 
 
@@ -52,10 +56,10 @@ def prueba_queries(prueba: int, algorithm: str, draw: Sequence[int] = (4, 1, 7),
     ``draw``: Prueba 2's three menu digits; ``sigma``/``iterations``/``goals``: per-robot overrides
     (Prueba 3's menu asks them per robot; Prueba 1's asks the goals)."""
     if algorithm not in registry.THESIS:
-        raise ValueError(f"algorithm {algorithm!r} must be {' or '.join(registry.THESIS)} (the thesis's planners)")
+        raise ParamError(f"algorithm {algorithm!r} must be {' or '.join(registry.THESIS)} (the thesis's planners)")
     pruebas = pruebas or load_pruebas()
     if prueba not in pruebas["pruebas"]:
-        raise ValueError(f"prueba {prueba!r} must be 1, 2 or 3")
+        raise ParamError(f"prueba {prueba!r} must be 1, 2 or 3")
     t = pruebas["pruebas"][prueba]
     out = []
     for r in ROBOTS:
@@ -70,7 +74,8 @@ def prueba_queries(prueba: int, algorithm: str, draw: Sequence[int] = (4, 1, 7),
         s = (sigma or {}).get(r, defaults.get("sigma")) if algorithm == "rrt" else None
         n = int((iterations or {}).get(r, defaults["iterations"]))
         goal = tuple((goals or {}).get(r, q["goal"]))
-        out.append(RobotQuery(r, tuple(q["start"]), goal, obstacles, algorithm, s, n))
+        out.append(RobotQuery(r, tuple(q["start"]), goal, obstacles, algorithm, s, n,
+                              bool(defaults.get("early_stop", True))))
     return out
 
 

@@ -31,7 +31,7 @@ PALETTE = ((1.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.45, 1.0), (1.0, 0.55, 0.0),
            (0.0, 0.6, 0.3), (0.55, 0.35, 0.1), (1.0, 0.0, 0.6))
 
 
-class FleetError(ValueError):
+class FleetError(ParamError):
     """A fleet file that cannot be used; the message names the file, the robot and the key."""
 
 

@@ -15,9 +15,7 @@ import math
 from dataclasses import MISSING, field, fields
 from typing import Any, List, Mapping, Optional, Sequence
 
-
-class ParamError(ValueError):
-    """An invalid planner parameter; the message names the key, the value and the accepted range."""
+from .errors import ParamError
 
 
 def check_number(name: str, value: Any, lo: float = -math.inf, hi: float = math.inf, *, integer: bool = False,

@@ -18,12 +18,13 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
+from .errors import WorldError
 from .footprint import Solid
 
 UNSUPPORTED = ("plane", "heightmap", "polyline", "image")
 
 
-class SdfError(ValueError):
+class SdfError(WorldError):
     """A world or model file that cannot be read; the message names the file and the element."""
 
 

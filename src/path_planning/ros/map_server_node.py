@@ -14,8 +14,9 @@ from nav_msgs.msg import MapMetaData
 from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 from nav_msgs.srv import GetMap, GetMapResponse
 
-from path_planning.mapio import MapError, grid_from_world, load_map
-from path_planning.world import WorldError, load_world
+from path_planning.errors import EXIT_INPUT, PathPlanningError, UsageError, report
+from path_planning.mapio import grid_from_world, load_map
+from path_planning.world import load_world
 from path_planning.ros.map_msgs import metadata, to_msg
 
 USAGE = ("usage: map_server <map.yaml> | map_server --world <file.world> [--resolution M]\n"
@@ -50,17 +51,23 @@ def world_grid(path: str, resolution: float):
     return grid
 
 
+def _resolution(text: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        raise UsageError(f"--resolution {text!r} is not a number of metres") from None
+
+
 def main(argv=None):
     args = rospy.myargv(argv if argv is not None else sys.argv)[1:]
     world_mode = len(args) in (2, 4) and args[0] == "--world" and (len(args) == 2 or args[2] == "--resolution")
     if not world_mode and (len(args) != 1 or args[0].startswith("-")):
         print(USAGE, file=sys.stderr)
-        sys.exit(1)
+        sys.exit(EXIT_INPUT)
     try:  # before init_node: a bad file fails even without a master
-        grid = world_grid(args[1], float(args[3]) if len(args) == 4 else 0.05) if world_mode else load_map(args[0])
-    except (MapError, WorldError, ValueError) as exc:
-        print(f"map_server: {exc}", file=sys.stderr)
-        sys.exit(1)
+        grid = world_grid(args[1], _resolution(args[3]) if len(args) == 4 else 0.05) if world_mode else load_map(args[0])
+    except PathPlanningError as exc:
+        sys.exit(report("map_server", exc))
     rospy.init_node("map_server")
     MapServerNode(grid)
     rospy.spin()

@@ -23,15 +23,13 @@ from geometry_msgs.msg import PoseStamped
 from move_base_msgs.msg import MoveBaseAction, MoveBaseFeedback, MoveBaseResult
 from nav_msgs.srv import GetPlan, GetPlanResponse
 
+from path_planning.errors import GoalError
 from path_planning.mission import State
 from path_planning.planners import plan
+from path_planning.ros.conversions import set_yaw
 
 TF_ERRORS = (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException,
              tf2_ros.InvalidArgumentException)
-
-
-class GoalError(ValueError):
-    """A goal or plan request that cannot be used; the message says which field and why."""
 
 
 def _finite_fields(ps: PoseStamped, what: str) -> None:
@@ -107,8 +105,7 @@ class MoveBaseServer:
         fb.base_position.header.frame_id = self.node.frame
         fb.base_position.header.stamp = rospy.Time.now()
         fb.base_position.pose.position.x, fb.base_position.pose.position.y = float(pose[0]), float(pose[1])
-        fb.base_position.pose.orientation.z = math.sin(pose[2] / 2.0)
-        fb.base_position.pose.orientation.w = math.cos(pose[2] / 2.0)
+        set_yaw(fb.base_position.pose.orientation, float(pose[2]))
         return fb
 
     def _end(self, how: str, text: str) -> None:
