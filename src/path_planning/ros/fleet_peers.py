@@ -20,6 +20,7 @@ from std_msgs.msg import String
 
 from path_planning.coordination import Peer
 from path_planning.liveness import Liveness
+from path_planning.ros.conversions import path_points
 
 
 def fleet_robots(robot: str) -> List[str]:
@@ -55,7 +56,7 @@ class FleetPeers:
 
     def _on_path(self, msg: Path, name: str):
         self.liveness.heard(name, rospy.get_time(), time.monotonic())
-        self.paths[name] = np.array([[p.pose.position.x, p.pose.position.y] for p in msg.poses]).reshape(-1, 2)
+        self.paths[name] = path_points(msg)
 
     def _on_status(self, msg: String, name: str):
         try:

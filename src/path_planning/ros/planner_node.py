@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import difflib
 import json
-import math
 import os
 import sys
 import threading
@@ -35,37 +34,30 @@ from visualization_msgs.msg import MarkerArray
 from path_planning.control import ControllerParams
 from path_planning.coordination import CoordinationParams
 from path_planning.metrics import append_csv
+from path_planning.errors import ParamError, PathPlanningError, report
 from path_planning.mission import Event, Mission, State, Tick
 from path_planning.obstacle_layer import ObstacleLayerParams
-from path_planning.params import ParamError, PlannerParams, load_params
+from path_planning.params import PlannerParams, load_params
 from path_planning.planners import registry
 from path_planning.planners.result import PlanResult
 from path_planning.ros import markers as mk
+from path_planning.ros.conversions import path_msg, pose2d_of
 from path_planning.ros.faults import TimeGuard, revive_timer
 from path_planning.ros.fleet_peers import FleetPeers, fleet_robots
 from path_planning.ros.map_source import MapSource
 from path_planning.ros.move_base_server import MoveBaseServer
 from path_planning.watchdog import WatchdogParams
-from path_planning.world import WorldError, build_world, package_root, parse_bounds
+from path_planning.world import build_world, package_root, parse_bounds
 
 # flat private params the node reads: the shared ones and every registered planner's (routed to the chosen one)
 PLANNER_KEYS = tuple(dict.fromkeys(PlannerParams.shared_names() + [n for m in registry.modules() for n in m.Params.names()]))
 # Every private parameter the node (and its move_base server and map source) reads: any other key is a typo.
 NODE_KEYS = ("robot", "frame_id", "robots", "priority", "obstacles", "visualize_growth", "run_id", "results_dir",
              "contacts_topic", "world", "controller", "retries", "goal", "params_file", "planner", "goal_timeout",
-             "map_source", "map_topic", "allow_unknown", "bounds", "watchdog", "obstacle_layer")
-
+             "map_source", "map_topic", "allow_unknown", "replan_slack", "bounds", "watchdog", "obstacle_layer")
 
 TF_STALE = 3.0   # s of sim time: an older transform is stale (its publisher stopped; at rtf 0 the sim
                  # runs 20x real time, so a loaded planner can lag 1 s of sim time)
-
-
-class ConfigError(ValueError):
-    """A node parameter that cannot be used; the message names it and the fix."""
-
-
-def _yaw(q) -> float:
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 
 
 class PlannerNode:
@@ -93,12 +85,12 @@ class PlannerNode:
         try:
             controller = ControllerParams.from_dict(ctrl) if ctrl else ControllerParams()
         except ValueError as exc:
-            raise ConfigError(f"~controller: {exc}") from None
+            raise ParamError(f"~controller: {exc}") from None
         try:
             watchdog = WatchdogParams.from_mapping(rospy.get_param("~watchdog", {}) or {})
             layer = ObstacleLayerParams.from_mapping(rospy.get_param("~obstacle_layer", {}) or {})
         except (ValueError, TypeError) as exc:
-            raise ConfigError(str(exc)) from None
+            raise ParamError(str(exc)) from None
         self.mission = Mission(self.robot, world, self.params, priority=self.priority,
                                controller=controller, coordination=CoordinationParams(),
                                retries=int(rospy.get_param("~retries", 2)),
@@ -143,26 +135,23 @@ class PlannerNode:
         for key in rospy.get_param("~", {}):
             if key not in NODE_KEYS + PLANNER_KEYS:
                 near = difflib.get_close_matches(key, NODE_KEYS + PLANNER_KEYS, n=1)
-                raise ConfigError(f"unknown parameter ~{key}" + (f"; did you mean ~{near[0]}?" if near else
+                raise ParamError(f"unknown parameter ~{key}" + (f"; did you mean ~{near[0]}?" if near else
                                                                  f"; known: {', '.join(NODE_KEYS + PLANNER_KEYS)}"))
 
     def _planner_params(self) -> PlannerParams:
         """``~params_file`` (default params/planner.yaml), then the ``~planner`` dict (the fleet
         file's), then the flat launch-arg overrides; every unknown key is an error."""
         path = rospy.get_param("~params_file", "") or None
-        try:
-            base = load_params(path)
-            base = PlannerParams.from_dict(rospy.get_param("~planner", None) or {}, base=base)
-            overrides = {k: rospy.get_param("~" + k) for k in PLANNER_KEYS if rospy.has_param("~" + k)}
-            if overrides.get("seed") in ("", "none", "None"):
-                overrides["seed"] = None
-            params, foreign = base.split_overrides(**overrides)
-            for key, owners in foreign.items():
-                rospy.logwarn("%s: ~%s=%r not used: %s has no parameter '%s' (it is one of %s)", self.robot, key,
-                              overrides[key], params.algorithm, key, ", ".join(owners))
-            return params
-        except ParamError as exc:
-            raise ConfigError(str(exc)) from None
+        base = load_params(path)
+        base = PlannerParams.from_dict(rospy.get_param("~planner", None) or {}, base=base)
+        overrides = {k: rospy.get_param("~" + k) for k in PLANNER_KEYS if rospy.has_param("~" + k)}
+        if overrides.get("seed") in ("", "none", "None"):
+            overrides["seed"] = None
+        params, foreign = base.split_overrides(**overrides)
+        for key, owners in foreign.items():
+            rospy.logwarn("%s: ~%s=%r not used: %s has no parameter '%s' (it is one of %s)", self.robot, key,
+                          overrides[key], params.algorithm, key, ", ".join(owners))
+        return params
 
     def _parse_goal(self, value) -> np.ndarray:
         if isinstance(value, str):
@@ -170,9 +159,9 @@ class PlannerNode:
         try:
             g = np.array([float(v) for v in value], dtype=float)
         except (TypeError, ValueError):
-            raise ConfigError(f"~goal={value!r} must be two numbers, e.g. [-2.5, -0.5]") from None
+            raise ParamError(f"~goal={value!r} must be two numbers, e.g. [-2.5, -0.5]") from None
         if g.shape != (2,) or not np.all(np.isfinite(g)):
-            raise ConfigError(f"~goal={value!r} must be two numbers, e.g. [-2.5, -0.5]")
+            raise ParamError(f"~goal={value!r} must be two numbers, e.g. [-2.5, -0.5]")
         return g
 
     # -- callbacks -----------------------------------------------------------------------------------------
@@ -220,8 +209,7 @@ class PlannerNode:
             return None
         if stamp is None and (rospy.Time.now() - t.header.stamp).to_sec() > TF_STALE:
             return None
-        tr = t.transform
-        return np.array([tr.translation.x, tr.translation.y, _yaw(tr.rotation)])
+        return np.array(pose2d_of(t))
 
     def wait_for_pose(self, timeout: float = 30.0) -> np.ndarray:
         deadline = time.time() + timeout
@@ -251,16 +239,7 @@ class PlannerNode:
         self.pub_plan.publish(self._path_msg(result.path if result else []))
 
     def _path_msg(self, points) -> Path:
-        path = Path()
-        path.header.frame_id = self.frame
-        path.header.stamp = rospy.Time.now()
-        for x, y in points:
-            ps = PoseStamped()
-            ps.header.frame_id = self.frame
-            ps.pose.position.x, ps.pose.position.y = float(x), float(y)
-            ps.pose.orientation.w = 1.0
-            path.poses.append(ps)
-        return path
+        return path_msg(points, self.frame, rospy.Time.now())
 
     def _growth_frames(self, start, goal, result: PlanResult, final, frames: int = 20):
         """The tree/roadmap growing in ``frames`` steps, then ``final`` (replayed after planning: the
@@ -454,9 +433,8 @@ def main():
     rospy.init_node("planner")
     try:
         node = PlannerNode()
-    except (ConfigError, WorldError, ParamError) as exc:
-        rospy.logfatal("%s planner: bad parameter: %s", rospy.get_namespace().strip("/") or "?", exc)
-        sys.exit(2)
+    except PathPlanningError as exc:
+        sys.exit(report(f"{rospy.get_namespace().strip('/') or '?'} planner", exc, rospy.logfatal))
     try:
         node.spin()
     except rospy.ROSInterruptException:
