@@ -5,10 +5,11 @@ set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 BENCH_VENV="$ROOT/.venv-bench"
 set +u; source "$ROOT/env.sh"; set -u
-if [ ! -x "$BENCH_VENV/bin/python3" ] || ! "$BENCH_VENV/bin/python3" -c "import ompl, pybullet" 2>/dev/null; then
-  echo "[bench] creating $BENCH_VENV (system site packages + ompl, pybullet)"
-  /usr/bin/python3 -m venv --system-site-packages "$BENCH_VENV"
-  "$BENCH_VENV/bin/python3" -m pip install -q --disable-pip-version-check --no-deps ompl==2.0.1 pybullet==3.2.7
+if [ ! -x "$BENCH_VENV/bin/python3" ] || ! "$BENCH_VENV/bin/python3" -c "import ompl, pybullet, shapely, trimesh, collada" 2>/dev/null; then
+  echo "[bench] creating $BENCH_VENV (system site packages + ompl + tools/requirements.txt)"
+  [ -x "$BENCH_VENV/bin/python3" ] || /usr/bin/python3 -m venv --system-site-packages "$BENCH_VENV"
+  "$BENCH_VENV/bin/python3" -m pip install -q --disable-pip-version-check --no-deps ompl==2.0.1 \
+    -r "$ROOT/tools/requirements.txt"
 fi
 status=0
 for b in "$ROOT"/bench/*.py; do

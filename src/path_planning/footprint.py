@@ -62,6 +62,13 @@ class Solid:
             m = trimesh.creation.icosphere(subdivisions=2, radius=self.size[0])
         return np.asarray(m.vertices, float), np.asarray(m.faces, int)
 
+    def aabb(self) -> Tuple[float, float, float, float]:
+        """The solid's extent in the plane, at every height: (x_min, x_max, y_min, y_max)."""
+        if self.kind == "mesh":
+            v = self.world_vertices()
+            return float(v[:, 0].min()), float(v[:, 0].max()), float(v[:, 1].min()), float(v[:, 1].max())
+        return band_footprint(self, -math.inf, math.inf).aabb()
+
     def z_range(self) -> Tuple[float, float]:
         """Lowest and highest point (world z)."""
         R, t = self.pose[:3, :3], self.pose[:3, 3]

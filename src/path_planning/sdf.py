@@ -10,6 +10,7 @@ dropped silently. ROS-free (``package://`` asks rospkg when it is there).
 """
 from __future__ import annotations
 
+import functools
 import math
 import os
 import xml.etree.ElementTree as ET
@@ -279,8 +280,10 @@ class SdfReader:
         self.out.solids.append(Solid(kind="mesh", vertices=v * np.asarray(scale, float), faces=f, **common))
 
 
+@functools.lru_cache(maxsize=64)
 def load_mesh(path: str) -> Tuple[np.ndarray, np.ndarray]:
-    """Vertices (metres, COLLADA ``<unit>`` applied) and faces of an STL, OBJ or COLLADA file."""
+    """Vertices (metres, COLLADA ``<unit>`` applied) and faces of an STL, OBJ or COLLADA file
+    (cached: worlds use one mesh many times; callers must not modify the arrays)."""
     import trimesh
     loaded = trimesh.load(path, force="mesh", process=False)
     v = np.asarray(loaded.vertices, float)

@@ -227,6 +227,7 @@ def robot_height(urdf_path: Optional[str] = None) -> float:
 
 
 def _extent(shapes) -> Optional[Tuple[float, float, float, float]]:
+    """(x_min, x_max, y_min, y_max) over shapes or solids (anything with ``aabb()``), or None."""
     boxes = [s.aabb() for s in shapes]
     if not boxes:
         return None
@@ -293,8 +294,7 @@ def load_world(path: str, bounds: Optional[Sequence[float]] = None, robot_top: O
     elif _sidecar_bounds(path) is not None:
         b, how = _sidecar_bounds(path), f"{os.path.basename(path)}.yaml"
     else:
-        every = [band_footprint(s, -np.inf, np.inf) for s in content.solids]
-        ext = _extent([e for e in every if e is not None])
+        ext = _extent([s for s in content.solids])
         if ext is None:
             raise WorldError(f"{path}: no obstacle to take the bounds from; pass bounds explicitly"
                              + (f" (skipped: {_skipped_text(content.skipped)})" if content.skipped else ""))
