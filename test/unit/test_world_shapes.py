@@ -249,3 +249,26 @@ def test_plan_cli_bounds_and_strict(root, capsys):
     mundo = os.path.join(root, "worlds", "mundo.world")
     assert main(["--world", mundo, "--strict", "--start", "3", "-2", "--goal", "-2.5", "-0.5"]) == 2
     assert "model://sun" in capsys.readouterr().err
+
+
+def test_tilted_elements_get_the_footprint_of_the_tilted_shape(tmp_path):
+    p = tmp_path / "tilted.world"
+    p.write_text("<sdf version='1.6'><world name='w'><model name='m'>"
+                 "<link name='log'><pose>0 0 0.1 1.5707963267948966 0 0</pose><collision name='c'><geometry>"
+                 "<cylinder><radius>0.1</radius><length>1.0</length></cylinder></geometry></collision></link>"
+                 "<link name='ramp'><pose>3 0 0.5 0 0.7853981633974483 0</pose><collision name='c'><geometry>"
+                 "<box><size>2 1 0.1</size></box></geometry></collision></link>"
+                 "</model></world></sdf>")
+    w = load_world(str(p))
+    log, ramp = by_name(w, "log"), by_name(w, "ramp")
+    # the log lies along y: footprint 0.2 x 1.0 (its 64-gon circumscribes the cylinder: never smaller)
+    x0, x1, y0, y1 = log.aabb()
+    assert (y0, y1) == pytest.approx((-0.5, 0.5), abs=1e-9)
+    assert 0.1 <= x1 <= 0.1 / math.cos(math.pi / 64) + 1e-9 and x0 == pytest.approx(-x1)
+    # the ramp (pitched 45°, centre at z 0.5): only the part below the band's top, 0.241 m, counts
+    top = w.band[1]
+    x0, x1, y0, y1 = ramp.aabb()
+    assert (y0, y1) == pytest.approx((-0.5, 0.5), abs=1e-9)
+    h = 0.05 * math.sqrt(2)                        # half-thickness projected on x and z
+    assert x0 == pytest.approx(3 + (0.5 - top) - h, abs=1e-6)   # lowest corner of the slab at z = top
+    assert x1 == pytest.approx(3 + 0.5 + h, abs=1e-6)           # highest corner of the slab at z = 0
