@@ -272,3 +272,21 @@ def test_tilted_elements_get_the_footprint_of_the_tilted_shape(tmp_path):
     h = 0.05 * math.sqrt(2)                        # half-thickness projected on x and z
     assert x0 == pytest.approx(3 + (0.5 - top) - h, abs=1e-6)   # lowest corner of the slab at z = top
     assert x1 == pytest.approx(3 + 0.5 + h, abs=1e-6)           # highest corner of the slab at z = 0
+
+
+def test_include_uris_file_relative_and_package(root, tmp_path):
+    crate = os.path.join(root, "models", "pp_crate")
+    body = (f"<include><uri>file://{crate}</uri><name>a</name><pose>1 0 0 0 0 0</pose></include>"
+            f"<include><uri>{os.path.relpath(crate, str(tmp_path))}</uri><name>b</name><pose>2 0 0 0 0 0</pose></include>")
+    try:
+        import rospkg
+        rospkg.RosPack().get_path("path_planning")
+        body += "<include><uri>package://path_planning/models/pp_crate</uri><name>c</name><pose>3 0 0 0 0 0</pose></include>"
+        n = 3
+    except Exception:          # no ROS package path here: file:// and relative only
+        n = 2
+    p = tmp_path / "uris.world"
+    p.write_text(f"<sdf version='1.6'><world name='w'>{body}</world></sdf>")
+    w = load_world(str(p))
+    assert sorted((b.name, b.cx) for b in w.boxes) == [("a::crate", 1.0), ("b::crate", 2.0), ("c::crate", 3.0)][:n]
+    assert w.skipped == ()
