@@ -53,9 +53,11 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/sim_sensors.test)
   add_rostest(test/world_markers.test)
   # The stock TurtleBot3 worlds are third-party test data outside the package: where they are found
-  # (PATH_PLANNING_SHARED, /work/shared, the repo's ../shared), their rostest runs; elsewhere it is skipped.
+  # (-Dpath_planning_SHARED=..., which setup passes from the environment, /work/shared, the repo's
+  # ../shared), their rostest runs; elsewhere it is skipped.
+  set(${PROJECT_NAME}_SHARED "" CACHE PATH "shared/ folder holding testdata/turtlebot3 (optional)")
   set(TB3_DATA "")
-  foreach(dir "$ENV{PATH_PLANNING_SHARED}" "/work/shared" "${CMAKE_CURRENT_SOURCE_DIR}/../shared")
+  foreach(dir "${${PROJECT_NAME}_SHARED}" "/work/shared" "${CMAKE_CURRENT_SOURCE_DIR}/../shared")
     if(NOT TB3_DATA AND NOT dir STREQUAL "" AND EXISTS "${dir}/testdata/turtlebot3/worlds/turtlebot3_world.world")
       get_filename_component(TB3_DATA "${dir}/testdata/turtlebot3" ABSOLUTE)
     endif()

@@ -69,7 +69,8 @@ if [ ! -f "$BUILD/devel/setup.bash" ] || [ "$(cat "$BUILD/.build.sha1" 2>/dev/nu
   mkdir -p "$BUILD"
   set +u; [ -f /opt/ros/noetic/setup.bash ] && source /opt/ros/noetic/setup.bash; set -u
   (cd "$BUILD" && cmake "$ROOT" -DCATKIN_DEVEL_PREFIX="$BUILD/devel" -DCMAKE_INSTALL_PREFIX="$BUILD/install" \
-      -DPYTHON_EXECUTABLE="$SYS_PY" -DCATKIN_ENABLE_TESTING=ON -DCMAKE_BUILD_TYPE=Release && make) \
+      -DPYTHON_EXECUTABLE="$SYS_PY" -DCATKIN_ENABLE_TESTING=ON -DCMAKE_BUILD_TYPE=Release \
+      -Dpath_planning_SHARED="${PATH_PLANNING_SHARED:-}" && make) \
       > "$BUILD/build.log" 2>&1 \
     || { tail -40 "$BUILD/build.log"; log "the catkin build failed (full log: $BUILD/build.log)"; exit 1; }
   echo "$build_hash" > "$BUILD/.build.sha1"
