@@ -54,7 +54,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/world_markers.test)
   # The stock TurtleBot3 worlds are third-party test data outside the package: where they are found
   # (-Dpath_planning_SHARED=..., which setup passes from the environment, /work/shared, the repo's
-  # ../shared), their rostest runs; elsewhere it is skipped.
+  # ../shared), their rostest runs; elsewhere it reports a skip (tb3:=none).
   set(${PROJECT_NAME}_SHARED "" CACHE PATH "shared/ folder holding testdata/turtlebot3 (optional)")
   set(TB3_DATA "")
   foreach(dir "${${PROJECT_NAME}_SHARED}" "/work/shared" "${CMAKE_CURRENT_SOURCE_DIR}/../shared")
@@ -62,9 +62,9 @@ if(CATKIN_ENABLE_TESTING)
       get_filename_component(TB3_DATA "${dir}/testdata/turtlebot3" ABSOLUTE)
     endif()
   endforeach()
-  if(TB3_DATA)
-    add_rostest(test/tb3_world.test ARGS tb3:=${TB3_DATA})
-  else()
-    message(STATUS "shared/testdata/turtlebot3 not found: test/tb3_world.test is skipped")
+  if(NOT TB3_DATA)
+    set(TB3_DATA "none")
+    message(STATUS "shared/testdata/turtlebot3 not found: test/tb3_world.test will skip")
   endif()
+  add_rostest(test/tb3_world.test ARGS tb3:=${TB3_DATA})
 endif()

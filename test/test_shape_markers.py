@@ -2,7 +2,8 @@
 """rostest: a world of shapes as markers — round footprints as CYLINDERs (their radius), meshes as
 closed LINE_STRIP outlines, on the world_markers node and on both planners' marker topics.
 
-Params (private): ``cylinders`` and ``outlines`` (how many of each the world has)."""
+Params (private): ``cylinders`` and ``outlines`` (how many of each the world has); ``skip_reason``
+(skip, saying why: the world's data is absent)."""
 import unittest
 
 import rospy
@@ -11,6 +12,10 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 
 class ShapeMarkersTest(unittest.TestCase):
+    def setUp(self):
+        if rospy.get_param("~skip_reason", ""):
+            self.skipTest(rospy.get_param("~skip_reason"))
+
     def check(self, topic, ns):
         msg = rospy.wait_for_message(topic, MarkerArray, timeout=45)
         walls = [m for m in msg.markers if m.ns == ns]

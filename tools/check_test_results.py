@@ -19,6 +19,9 @@ def check(results_dir, test_dir):
     for test_file in sorted(glob.glob(os.path.join(test_dir, "*.test"))):
         stem = os.path.splitext(os.path.basename(test_file))[0]
         xml_path = os.path.join(results_dir, f"rostest-test_{stem}.xml")
+        with_args = sorted(glob.glob(os.path.join(results_dir, f"rostest-{stem}__*.xml")))  # add_rostest ARGS
+        if not os.path.isfile(xml_path) and with_args:
+            xml_path = with_args[-1]
         if not os.path.isfile(xml_path):
             problems.append(f"{stem}.test: no result file ({xml_path}); did the launch fail?")
             failed += 1
