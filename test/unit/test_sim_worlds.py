@@ -103,3 +103,18 @@ def test_lintel_does_not_block_and_the_mesh_does(root):
     exp = expected_ranges(world, -2.8, -2.2, -0.75 * math.pi)
     both = np.isfinite(scan) & np.isfinite(exp)
     assert both.sum() > 50 and np.percentile(np.abs(scan[both] - exp[both]), 95) < 0.03
+
+
+def test_body_orientation_from_a_pose_matrix():
+    import pybullet as pb
+    from path_planning.sdf import pose_matrix
+    from path_planning.sim.simulator import _quaternion
+    rng = np.random.default_rng(1)
+    for _ in range(500):
+        e = rng.uniform(-math.pi, math.pi, 3)
+        q = np.array(_quaternion(pose_matrix((0, 0, 0, *e))))
+        r = np.array(pb.getMatrixFromQuaternion(q.tolist())).reshape(3, 3)
+        assert np.allclose(r, pose_matrix((0, 0, 0, *e))[:3, :3], atol=1e-9)
+    for d in ([1, -1, -1], [-1, 1, -1], [-1, -1, 1]):       # half turns: each branch of the method
+        m = np.diag(d + [1.0])
+        assert np.allclose(np.array(pb.getMatrixFromQuaternion(_quaternion(m))).reshape(3, 3), m[:3, :3])

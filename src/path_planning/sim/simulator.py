@@ -29,7 +29,6 @@ from path_planning.sim.robot import (LEFT_JOINT, RIGHT_JOINT, Pose2D, RobotGeome
 from path_planning.footprint import Solid
 from path_planning.sdf import pose_matrix
 from path_planning.world import World, load_world
-from trimesh.transformations import quaternion_from_matrix
 
 # fixed links merged into their parents (2 moving links per robot instead of 7: twice as fast);
 # implicit cylinders (not convex hulls) for wheels that roll round
@@ -138,9 +137,19 @@ def _quiet_stdout():
 
 
 def _quaternion(m: np.ndarray) -> List[float]:
-    """(x, y, z, w) of a 4×4 transform's rotation."""
-    w, x, y, z = quaternion_from_matrix(m)
-    return [float(x), float(y), float(z), float(w)]
+    """(x, y, z, w) of a 4×4 transform's rotation (Shepperd's method: the largest of w, x, y, z first)."""
+    r = m[:3, :3]
+    t = np.trace(r)
+    k = int(np.argmax([t, r[0, 0], r[1, 1], r[2, 2]]))
+    if k == 0:
+        s = 2.0 * math.sqrt(1.0 + t)
+        q = (r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s, 0.25 * s
+    else:
+        i, j, n = (k - 1, k % 3, (k + 1) % 3)
+        s = 2.0 * math.sqrt(1.0 + r[i, i] - r[j, j] - r[n, n])
+        q = [0.0, 0.0, 0.0, (r[n, j] - r[j, n]) / s]
+        q[i], q[j], q[n] = 0.25 * s, (r[j, i] + r[i, j]) / s, (r[n, i] + r[i, n]) / s
+    return [float(v) for v in q]
 
 
 def _solid_of_box(b) -> Solid:
