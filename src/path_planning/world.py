@@ -17,15 +17,12 @@ from typing import Dict, Iterable, List, Optional, Sequence, Tuple
 
 import numpy as np
 
+from path_planning.errors import WorldError
 from path_planning.sdf import pose_matrix
 from path_planning.yamlfile import read_mapping
 
 BOUNDS_MARGIN = 0.5    # m beyond the obstacles' extent, when the world gives no bounds
 HEIGHT_MARGIN = 0.05   # m above the robot's height: the top of the band in which obstacles count
-
-
-class WorldError(ValueError):
-    """A world, obstacle file or obstacle set that cannot be used; the message names file and element."""
 
 
 @dataclass(frozen=True)

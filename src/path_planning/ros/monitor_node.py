@@ -14,10 +14,14 @@ import time
 import rospy
 from std_msgs.msg import String
 
+from path_planning.errors import ParamError, PathPlanningError, report
+
 
 class MonitorNode:
     def __init__(self):
-        self.robots = list(rospy.get_param("~robots", ["r1", "r2"]))
+        self.robots = list(rospy.get_param("~robots", None) or rospy.get_param("/fleet/robots", None) or [])
+        if not self.robots:
+            raise ParamError("neither ~robots nor /fleet/robots names the robots to wait for")
         self.output = rospy.get_param("~output")
         self.meta = dict(rospy.get_param("~meta", {}) or {})
         self.sim_timeout = float(rospy.get_param("~sim_timeout", 600.0))
@@ -60,6 +64,9 @@ class MonitorNode:
 def main():
     rospy.init_node("monitor")
     if not rospy.has_param("~output"):
-        rospy.logfatal("monitor: ~output (the JSON file to write) is required")
-        sys.exit(2)
-    sys.exit(MonitorNode().run())
+        sys.exit(report("monitor", ParamError("~output (the JSON file to write) is required"), rospy.logfatal))
+    try:
+        node = MonitorNode()
+    except PathPlanningError as exc:
+        sys.exit(report("monitor", exc, rospy.logfatal))
+    sys.exit(node.run())
