@@ -80,7 +80,7 @@ class MapSource:
             self.maps += 1
 
     # -- the control loop's side -------------------------------------------------------------------
-    def wait(self, timeout: float = 60.0) -> None:
+    def wait(self, timeout: float = 300.0) -> None:
         """Until the first map arrived (source map/both); RuntimeError naming the topic after ``timeout``."""
         if self.source == "world":
             return
