@@ -218,6 +218,7 @@ def launch_xml(fleet: Fleet, rviz_config: str = "") -> str:
               '      <param name="run_id" value="$(arg run_id)"/>',
               '      <param name="results_dir" value="$(arg results_dir)"/>',
               f'      <rosparam param="planner">{escape(_flow(r.planner))}</rosparam>',
+              f'      <rosparam param="colour">{_flow([float(c) for c in r.colour])}</rosparam>',
               '      <rosparam param="controller" command="load" file="$(find path_planning)/params/controller.yaml"/>']
         for key in ("algorithm", "seed", "sigma", "iterations"):
             L.append(f'''      <param if="$(eval arg('{key}_{n}') != '')" name="{key}" value="$(arg {key}_{n})"/>''')

@@ -111,6 +111,15 @@ def robot_style(robot: str) -> dict:
     return ROBOT_STYLE.get(robot, OTHER_STYLE)
 
 
+def set_robot_colour(robot: str, rgb) -> None:
+    """The fleet file's colour for ``robot``'s path (and its samples, unless it is r1/r2 of the thesis)."""
+    style = dict(robot_style(robot))
+    style["path"] = (*map(float, rgb), 1.0)
+    if robot not in ROBOT_STYLE:
+        style["nodes"] = style["path"]
+    ROBOT_STYLE[robot] = style
+
+
 def _points(xy) -> List[Point]:
     return [Point(float(x), float(y), 0.02) for x, y in xy]
 

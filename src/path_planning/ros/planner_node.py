@@ -50,7 +50,7 @@ PLANNER_KEYS = tuple(dict.fromkeys(PlannerParams.shared_names() + [n for m in re
 # Every private parameter the node (and its move_base server and map source) reads: any other key is a typo.
 NODE_KEYS = ("robot", "frame_id", "robots", "priority", "obstacles", "visualize_growth", "run_id", "results_dir",
              "contacts_topic", "world", "controller", "retries", "goal", "params_file", "planner", "goal_timeout",
-             "map_source", "map_topic", "allow_unknown", "bounds")
+             "map_source", "map_topic", "allow_unknown", "bounds", "colour")
 
 
 class PlannerNode:
@@ -69,6 +69,12 @@ class PlannerNode:
         self.contacts_topic = rospy.get_param("~contacts_topic", "/sim/contacts")
 
         self.params = self._planner_params()
+        colour = rospy.get_param("~colour", None)
+        if colour is not None:
+            if not (isinstance(colour, list) and len(colour) == 3 and all(isinstance(c, (int, float)) and 0 <= c <= 1
+                                                                        for c in colour)):
+                raise ConfigError(f"~colour={colour!r} must be [r, g, b] in [0, 1]")
+            mk.set_robot_colour(self.robot, colour)
         world, oset = build_world(rospy.get_param("~world", "") or None, self.obstacles,
                                   bounds=parse_bounds(rospy.get_param("~bounds", "")), warn=rospy.logwarn)
         if oset.region is not None and self.params.region is None:
