@@ -2,6 +2,7 @@
 # results (Tables 3.1-3.4) that our runs are set beside. Coordinates in metres, frame "map".
 # Thesis lengths are in metres (its tables say "px/m"); its times are minutes of wall clock measured
 # while every node was drawn in Rviz (so mostly drawing, not planning).
+goal_range: [-6.0, 6.0]   # the menu's goal coordinates ("Coordenada fuera del rango" outside), m
 pruebas:
   1:
     name: Prueba_1_Obstaculos_Fijos

@@ -41,6 +41,10 @@ class GoalError(PathPlanningError):
     """A goal that cannot be used (out of the map, in a wall, in a frame tf cannot transform)."""
 
 
+class ResultsError(PathPlanningError):
+    """A results file (a run's JSON, runs.csv) that cannot be read as results rows."""
+
+
 class UsageError(PathPlanningError):
     """A command line that cannot be run (a flag without its value, a value out of range)."""
 

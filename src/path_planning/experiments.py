@@ -14,6 +14,7 @@ from typing import Dict, List, Optional, Sequence
 import numpy as np
 
 from path_planning.errors import ParamError
+from path_planning.metrics import RunRecord
 from path_planning.params import PlannerParams, load_params
 from path_planning.planners import make_checker, plan, registry
 from path_planning.world import build_world, package_root
@@ -79,30 +80,18 @@ def prueba_queries(prueba: int, algorithm: str, draw: Sequence[int] = (4, 1, 7),
     return out
 
 
-@dataclass
-class TrialRow:
-    trial: int
-    robot: str
-    algorithm: str
-    sigma: Optional[float]
-    iterations_budget: int
-    seed: int
-    success: bool
-    status: str
-    iterations: int
-    nodes: int
-    length: float
-    time_s: float
-    optimal: float = float("nan")
-    reason: str = ""
+def draw_obstacles(seed: int, k: int = 0) -> List[int]:
+    """Prueba 2's three obstacles (digits 1-7, repeats allowed, as the thesis's menu drew them): the
+    ``k``-th draw of a menu session started with ``seed`` (numpy, so the same seed repeats them)."""
+    return [int(d) for d in np.random.default_rng([seed, k]).integers(1, 8, size=3)]
 
 
 def run_trials(queries: Sequence[RobotQuery], trials: int, seed: int = 0,
-               base: Optional[PlannerParams] = None) -> List[TrialRow]:
+               base: Optional[PlannerParams] = None) -> List[RunRecord]:
     """Plan every query ``trials`` times (seeds ``seed + 1000 * trial + robot index``): planning only,
     as the thesis's tables measure it. Each row carries the optimal length at the same clearance."""
     base = base or load_params()
-    rows: List[TrialRow] = []
+    rows: List[RunRecord] = []
     for i, q in enumerate(queries):
         world, oset = build_world(obstacles=q.obstacles)
         p0 = q.params(base, seed)
@@ -110,57 +99,60 @@ def run_trials(queries: Sequence[RobotQuery], trials: int, seed: int = 0,
             p0 = p0.with_overrides(region=list(oset.region))
         checker = make_checker(world, p0)
         opt = plan(world, q.start, q.goal, p0.with_overrides(algorithm="visibility"), checker=checker)
-        optimal = opt.length if opt else float("nan")
         for k in range(trials):
-            s = seed + 1000 * k + i
-            res = plan(world, q.start, q.goal, p0.with_overrides(seed=s), checker=checker)
-            rows.append(TrialRow(k, q.robot, q.algorithm, q.sigma, q.iterations, s, bool(res), res.status.name,
-                                 res.iterations, res.nodes, res.length if res else float("nan"), res.time_s,
-                                 optimal, res.reason))
+            p = p0.with_overrides(seed=seed + 1000 * k + i)
+            res = plan(world, q.start, q.goal, p, checker=checker)
+            rows.append(RunRecord.planned(res, p, q.robot, q.start, q.goal, trial=k, obstacles=q.obstacles,
+                                          optimal_length=opt.length if opt else None))
     return rows
 
 
 def _stats(values: List[float]) -> dict:
-    v = [x for x in values if x == x]
+    v = [x for x in values if x is not None and x == x]
     if not v:
         return {"median": float("nan"), "mean": float("nan")}
     return {"median": float(statistics.median(v)), "mean": float(statistics.fmean(v))}
 
 
+COLUMNS = ("iterations", "nodes", "path_length", "plan_time_s")   # the thesis's table columns of a row
+
+
 @dataclass
 class Summary:
+    """Trials of one (robot, algorithm, sigma, budget): success rate, median/mean of every column."""
+
     robot: str
     algorithm: str
     sigma: Optional[float]
     iterations_budget: int
     trials: int
     success_rate: float
-    columns: Dict[str, dict] = field(default_factory=dict)   # iterations/nodes/length/time_s -> median, mean
+    columns: Dict[str, dict] = field(default_factory=dict)   # COLUMNS -> median, mean (successful rows)
     optimal: float = float("nan")
 
+    def median(self, column: str) -> float:
+        return self.columns[column]["median"]
 
-def summarize(rows: Sequence) -> List[Summary]:
-    """Success rate and median/mean of every column, per (robot, algorithm, sigma, budget).
 
-    Rows are TrialRows or dicts with the same keys; lengths and times count successful runs only."""
-    groups: Dict[tuple, list] = {}
+def summarize(rows: Sequence[RunRecord]) -> List[Summary]:
+    """Success rate and median/mean of every column, per (robot, algorithm, sigma, budget); lengths
+    and times count successful runs only."""
+    groups: Dict[tuple, List[RunRecord]] = {}
     for r in rows:
-        d = r if isinstance(r, dict) else r.__dict__
-        key = (d["robot"], d["algorithm"], d.get("sigma"), int(d.get("iterations_budget", 0)))
-        groups.setdefault(key, []).append(d)
+        groups.setdefault((r.robot, r.algorithm, r.sigma, r.iterations_budget), []).append(r)
     out = []
-    for (robot, alg, sigma, budget), ds in groups.items():
-        ok = [d for d in ds if d["success"]]
-        cols = {c: _stats([float(d[c]) for d in ok]) for c in ("iterations", "nodes", "length", "time_s")}
-        optima = [float(d["optimal"]) for d in ds if d.get("optimal") is not None and math.isfinite(float(d["optimal"]))]
-        out.append(Summary(robot, alg, sigma, budget, len(ds), len(ok) / len(ds), cols,
+    for (robot, alg, sigma, budget), rs in groups.items():
+        ok = [r for r in rs if r.success]
+        cols = {c: _stats([float(getattr(r, c)) for r in ok]) for c in COLUMNS}
+        optima = [r.optimal_length for r in rs if r.optimal_length is not None and math.isfinite(r.optimal_length)]
+        out.append(Summary(robot, alg, sigma, budget, len(rs), len(ok) / len(rs), cols,
                            min(optima) if optima else float("nan")))
     return sorted(out, key=lambda s: (s.algorithm, -(s.sigma or 0), s.robot, s.iterations_budget))
 
 
-def both_success_rate(rows: Sequence[TrialRow]) -> float:
-    """Annex IV's success: both robots found a path in the same trial."""
-    by_trial: Dict[int, List[bool]] = {}
+def both_success_rate(rows: Sequence[RunRecord]) -> float:
+    """Annex IV's success: both robots found a path in the same trial (same run and trial index)."""
+    by_trial: Dict[tuple, List[bool]] = {}
     for r in rows:
-        by_trial.setdefault(r.trial, []).append(r.success)
+        by_trial.setdefault((r.run_id, r.trial), []).append(r.success)
     return float(np.mean([all(v) for v in by_trial.values()])) if by_trial else float("nan")

@@ -104,15 +104,7 @@ class Mission:
         self._around = {b.name: b for b in extra_obstacles}
         result, attempts, params = self._solve(goal, pose, *self._with_boxes(tuple(extra_obstacles), self.params))
         start = (float(pose[0]), float(pose[1]))
-        self.record = RunRecord(run_id=run_id, robot=self.robot, algorithm=params.algorithm,
-                                seed=result.seed, sigma=params.rrt.sigma if params.algorithm == "rrt" else None,
-                                iterations_budget=params.budget(), start_x=start[0], start_y=start[1],
-                                goal_x=float(goal[0]), goal_y=float(goal[1]))
-        rec = self.record
-        rec.status, rec.success, rec.reason = result.status.name, bool(result), result.reason
-        rec.iterations, rec.nodes, rec.path_length, rec.plan_time_s = (result.iterations, result.nodes,
-                                                                      result.length, result.time_s)
-        rec.attempts = attempts
+        self.record = RunRecord.planned(result, params, self.robot, start, goal, run_id=run_id, attempts=attempts)
         self.result = result
         self.siding, self.returning, self._strikes = None, False, {}
         if result:

@@ -8,6 +8,7 @@ import os
 from typing import Dict, Iterable, List, Optional, Sequence
 
 from path_planning.experiments import Summary
+from path_planning.metrics import RunRecord
 
 HEADER = ("Algoritmo", "Robot", "# Iteraciones", "# Nodos", "Distancia Recorrida [m]", "Tiempo [s]")
 
@@ -34,17 +35,16 @@ def format_table(header: Sequence[str], rows: Iterable[Sequence]) -> str:
     return "\n".join([line, sep] + body)
 
 
-def run_table(records: Sequence[dict], thesis: Optional[Sequence[dict]] = None) -> str:
+def run_table(records: Sequence[RunRecord], thesis: Optional[Sequence[dict]] = None) -> str:
     """The menu's table after one run: the thesis's columns plus success, arrival and contacts,
     with the thesis's own row below ours when it has one (its time is minutes of wall clock)."""
     header = HEADER + ("Exito", "Llego", "Error meta [m]", "Contactos")
     rows = []
-    for r in sorted(records, key=lambda d: (d["algorithm"], d["robot"])):
-        rows.append([r["algorithm"].upper(), r["robot"].upper(), int(r["iterations"]), int(r["nodes"]),
-                     float(r["path_length"]) if r["success"] else float("nan"), f"{float(r['plan_time_s']):.3f}",
-                     bool(r["success"]), bool(r.get("arrived", False)), float(r.get("goal_error", float("nan"))),
-                     int(r.get("contacts", 0))])
-        t = _thesis_row(thesis, r["algorithm"], r["robot"], r.get("sigma"), int(r.get("iterations_budget", 0)))
+    for r in sorted(records, key=lambda r: (r.algorithm, r.robot)):
+        rows.append([r.algorithm.upper(), r.robot.upper(), r.iterations, r.nodes,
+                     r.path_length if r.success else None, f"{r.plan_time_s:.3f}",
+                     r.success, r.arrived, r.goal_error, r.contacts])
+        t = _thesis_row(thesis, r.algorithm, r.robot, r.sigma, r.iterations_budget)
         if t:
             rows.append([f"  tesis", t["robot"].upper(), t["iterations"], t["nodes"], t["length"],
                          f"{t['minutes'] * 60:.1f}", "", "", "", ""])
@@ -76,7 +76,7 @@ def summary_table(summaries: Sequence[Summary]) -> str:
             return f"{c[k]['median'] * scale:.{d}f} ({c[k]['mean'] * scale:.{d}f})" if c[k]["median"] == c[k]["median"] else "-"
         rows.append([s.algorithm.upper(), s.robot.upper(), _fmt(s.sigma, 1) if s.sigma else "-", s.iterations_budget,
                      f"{100 * s.success_rate:.0f}% of {s.trials}", mm("iterations", d=0), mm("nodes", d=0),
-                     mm("length", d=2), mm("time_s", 1e3, 1), _fmt(s.optimal)])
+                     mm("path_length", d=2), mm("plan_time_s", 1e3, 1), _fmt(s.optimal)])
     return format_table(header, rows) + "\n(median (mean) over the successful trials)"
 
 
@@ -97,8 +97,8 @@ def plot_summaries(summaries: Sequence[Summary], path: str, title: str, by: str 
             labels.append(f"{s.algorithm.upper()} {s.robot.upper()}")
     fig, axes = plt.subplots(1, 4, figsize=(14, 3.6))
     for ax, (key, name, scale) in zip(axes, (("iterations", "# Iteraciones", 1), ("nodes", "# Nodos", 1),
-                                            ("length", "Distancia [m]", 1), ("time_s", "Tiempo [ms]", 1e3))):
-        vals = [s.columns[key]["median"] * scale for s in summaries]
+                                            ("path_length", "Distancia [m]", 1), ("plan_time_s", "Tiempo [ms]", 1e3))):
+        vals = [s.median(key) * scale for s in summaries]
         colors = ["#d62728" if s.robot == "r1" else "#333333" for s in summaries]
         ax.bar(range(len(vals)), [0 if v != v else v for v in vals], color=colors)
         ax.set_xticks(range(len(vals)))
@@ -107,6 +107,8 @@ def plot_summaries(summaries: Sequence[Summary], path: str, title: str, by: str 
     fig.suptitle(title)
     fig.tight_layout()
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    fig.savefig(path, dpi=90)
+    tmp = path + ".part"
+    fig.savefig(tmp, dpi=90, format="png")
     plt.close(fig)
+    os.replace(tmp, path)    # written whole or not at all
     return path

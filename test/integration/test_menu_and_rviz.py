@@ -1,6 +1,7 @@
 """menuTesis.sh driven through its prompts (pexpect), and its recorded bag played into real Rviz
 under Xvfb: the screenshot shows both robots' paths in their colours."""
 import glob
+import json
 import os
 import shutil
 import subprocess
@@ -155,3 +156,38 @@ def test_ctrl_c_mid_run_stops_everything_and_leaves_a_readable_bag(root, ros_env
     info = subprocess.run(["rosbag", "info", bags[0]], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                           text=True, env=env, timeout=60)
     assert info.returncode == 0 and "/r1/odom" in info.stdout, info.stdout
+
+
+def _scripted(root, env, *args, timeout=MENU_TIMEOUT):
+    return subprocess.run([os.path.join(root, "menuTesis.sh"), *args], env=env, cwd=root, stdout=subprocess.PIPE,
+                          stderr=subprocess.PIPE, text=True, timeout=timeout)
+
+
+def test_bad_flags_exit_2_before_anything_starts(root, ros_env, tmp_path):
+    env = dict(ros_env, PATH_PLANNING_RESULTS=str(tmp_path))
+    for args, needle in ((["--prueba", "1", "--algoritmo", "rrt", "--rtf", "abc"], "--rtf: 'abc' is not"),
+                         (["--prueba", "1", "--algoritmo", "rrt", "--seed"], "--seed: expected one argument"),
+                         (["--rtf", "abc"], "--rtf: 'abc' is not"),           # the interactive menu checks first
+                         (["--mapeo", "--seed", "3"], "--mapeo takes only --rviz")):
+        r = _scripted(root, env, *args, timeout=60)
+        assert r.returncode == 2, (args, r.stdout, r.stderr)
+        assert needle in r.stderr and "Traceback" not in r.stderr and "Seleccione" not in r.stdout, (args, r.stderr)
+    assert not os.listdir(tmp_path), "a bad flag started something"
+
+
+def test_a_refused_goal_exits_3(root, ros_env, tmp_path):
+    # r1's goal inside Wall_47 (mundo.world); r2 drives half a metre
+    env = dict(ros_env, PATH_PLANNING_RESULTS=str(tmp_path))
+    r = _scripted(root, env, "--prueba", "1", "--algoritmo", "rrt", "--meta-r1", "0.05", "3.1", "--meta-r2", "2.5", "3.0")
+    assert r.returncode == 3, r.stdout + r.stderr
+    assert "r1 rrt: meta (0.05, 3.10) rechazada: GOAL_IN_COLLISION" in r.stdout, r.stdout
+
+
+def test_a_robot_without_a_path_exits_1(root, ros_env, tmp_path):
+    env = dict(ros_env, PATH_PLANNING_RESULTS=str(tmp_path))
+    r = _scripted(root, env, "--prueba", "3", "--algoritmo", "prm", "--iteraciones-r1", "2", "--iteraciones-r2", "2")
+    assert r.returncode == 1, r.stdout + r.stderr
+    rows = [line for line in r.stdout.splitlines() if line.startswith("PRM ")]
+    assert len(rows) == 2 and all(row.split("|")[6].strip() == "no" for row in rows), r.stdout
+    with open(glob.glob(str(tmp_path / "*.json"))[0]) as f:
+        json.loads(f.read(), parse_constant=lambda c: pytest.fail(f"{c} in the run's JSON"))

@@ -7,7 +7,6 @@ script (menuTesis.sh) can start a run and wait for ``roslaunch`` to return. Give
 from __future__ import annotations
 
 import json
-import os
 import sys
 import time
 
@@ -15,6 +14,7 @@ import rospy
 from std_msgs.msg import String
 
 from path_planning.errors import ParamError, PathPlanningError, report
+from path_planning.metrics import RunRecord, write_json
 
 
 class MonitorNode:
@@ -31,7 +31,12 @@ class MonitorNode:
             rospy.Subscriber(f"/{r}/planner/result", String, self._on_result, callback_args=r)
 
     def _on_result(self, msg, robot):
-        data = json.loads(msg.data)
+        try:
+            data = json.loads(msg.data)
+            RunRecord.from_dict(data, f"/{robot}/planner/result")   # the one row type, or an error naming it
+        except (ValueError, PathPlanningError) as exc:
+            rospy.logerr("monitor: %s", exc)
+            return
         if data.get("final"):
             self.results[robot] = data
 
@@ -51,11 +56,7 @@ class MonitorNode:
         out = {"meta": self.meta, "timed_out": timed_out, "sim_time": rospy.Time.now().to_sec() - sim0,
                "records": [self.results[r] for r in self.robots if r in self.results],
                "missing": [r for r in self.robots if r not in self.results]}
-        os.makedirs(os.path.dirname(os.path.abspath(self.output)), exist_ok=True)
-        tmp = self.output + ".part"
-        with open(tmp, "w") as f:
-            json.dump(out, f, indent=1)
-        os.replace(tmp, self.output)
+        write_json(self.output, out)
         rospy.loginfo("monitor: results of %s written to %s%s", sorted(self.results), self.output,
                       " (timed out)" if timed_out else "")
         return 0 if not timed_out else 3

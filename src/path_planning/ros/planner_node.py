@@ -243,7 +243,10 @@ class PlannerNode:
         self.pub_result.publish(String(data=json.dumps(data)))
         if final:
             try:
-                append_csv(self.csv_path, [rec])
+                moved = append_csv(self.csv_path, [rec])
+                if moved:
+                    rospy.logwarn("%s: %s had other columns; kept as %s, a new one started", self.robot,
+                                  self.csv_path, moved)
             except OSError as exc:
                 rospy.logwarn("%s: cannot append to %s: %s", self.robot, self.csv_path, exc)
 
