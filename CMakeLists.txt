@@ -15,6 +15,7 @@ catkin_add_env_hooks(50.${PROJECT_NAME}_venv SHELLS sh DIRECTORY ${CMAKE_CURRENT
 catkin_install_python(PROGRAMS
   scripts/explorer
   scripts/fleet
+  scripts/frontier_explorer
   scripts/map_saver
   scripts/map_server
   scripts/mapper
@@ -49,6 +50,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/mapping.test)
   add_rostest(test/move_base.test)
   add_rostest(test/prueba1_prm.test)
+  add_rostest(test/real_robot.test)
   add_rostest(test/prueba1_rrt.test)
   add_rostest(test/sim_bad_input.test)
   add_rostest(test/sim_clock.test)
@@ -66,8 +68,9 @@ if(CATKIN_ENABLE_TESTING)
     endif()
   endforeach()
   if(TB3_DATA)
+    add_rostest(test/tb3_map.test ARGS tb3:=${TB3_DATA})
     add_rostest(test/tb3_world.test ARGS tb3:=${TB3_DATA})
   else()
-    message(STATUS "shared/testdata/turtlebot3 not found: test/tb3_world.test is skipped")
+    message(STATUS "shared/testdata/turtlebot3 not found: test/tb3_world.test and test/tb3_map.test are skipped")
   endif()
 endif()
