@@ -26,6 +26,7 @@ from scipy.ndimage import label
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
+from path_planning.errors import MapError, ParamError
 from path_planning.collision import GridChecker
 from path_planning.mapio import OccupancyGrid
 
@@ -49,11 +50,11 @@ class FrontierParams:
                      "separation", "blacklist_radius"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
-                raise ValueError(f"frontier parameter {name}={v!r} must be a finite number >= 0")
+                raise ParamError(f"frontier parameter {name}={v!r} must be a finite number >= 0")
         if self.region is not None:
             r = tuple(float(v) for v in self.region)
             if len(r) != 4 or not (r[0] < r[1] and r[2] < r[3]):
-                raise ValueError(f"frontier region {self.region!r} must be [x_min, x_max, y_min, y_max]")
+                raise ParamError(f"frontier region {self.region!r} must be [x_min, x_max, y_min, y_max]")
 
 
 @dataclass
@@ -73,7 +74,7 @@ class FrontierMap:
 
     def __init__(self, grid: OccupancyGrid, robots: Dict[str, Sequence[float]], params: FrontierParams = FrontierParams()):
         if abs(grid.origin[2]) > 1e-9:
-            raise ValueError("frontier search needs a map with an unrotated origin")
+            raise MapError("frontier search needs a map with an unrotated origin")
         self.grid, self.params = grid, params
         self.res = float(grid.resolution)
         self.ox, self.oy = float(grid.origin[0]), float(grid.origin[1])

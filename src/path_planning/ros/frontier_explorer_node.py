@@ -32,6 +32,7 @@ from actionlib_msgs.msg import GoalStatus
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 
+from path_planning.errors import ParamError, PathPlanningError, report
 from path_planning.mapping.frontiers import FrontierMap, FrontierParams, assign, frontier_near, open_frontiers
 from path_planning.ros.explorer_node import save_map_file
 from path_planning.ros.map_msgs import from_msg
@@ -57,7 +58,7 @@ def read_params():
     if unknown:
         hints = [f"~{k}" + (f" (did you mean ~{m[0]}?)" if (m := difflib.get_close_matches(k, NODE_KEYS | FRONTIER_KEYS, 1))
                             else "") for k in unknown]
-        raise ValueError(f"unknown parameter(s) {', '.join(hints)}")
+        raise ParamError(f"unknown parameter(s) {', '.join(hints)}")
     fp = {k: raw[k] for k in FRONTIER_KEYS if k in raw}
     if "region" in fp:
         fp["region"] = tuple(float(v) for v in fp["region"]) if fp["region"] not in (None, "", []) else None
@@ -69,14 +70,14 @@ class FrontierExplorerNode:
         raw, self.params = read_params()
         names = list(raw.get("robots", ["r1", "r2"]))
         if not names or not all(isinstance(r, str) and r for r in names):
-            raise ValueError(f"~robots must be a non-empty list of robot names, got {names!r}")
+            raise ParamError(f"~robots must be a non-empty list of robot names, got {names!r}")
         self.frame = str(raw.get("frame_id", "map"))
         self.map_file = str(raw.get("map_file", ""))
         self.period = 1.0 / float(raw.get("planner_frequency", 1.0))
         self.progress_timeout = float(raw.get("progress_timeout", 30.0))
         self.max_time = float(raw.get("max_time", 1800.0))
         if not (self.period > 0 and self.progress_timeout > 0 and self.max_time > 0):
-            raise ValueError("~planner_frequency, ~progress_timeout and ~max_time must be > 0")
+            raise ParamError("~planner_frequency, ~progress_timeout and ~max_time must be > 0")
         self.tf = tf2_ros.Buffer(rospy.Duration(10.0))
         self.listener = tf2_ros.TransformListener(self.tf)
         self.lock = threading.Lock()
@@ -225,9 +226,8 @@ def main(argv=None):
     rospy.init_node("explorer")
     try:
         FrontierExplorerNode()
-    except (ValueError, TypeError) as exc:
-        rospy.logfatal("explorer: bad parameter: %s", exc)
-        sys.exit(2)
+    except (PathPlanningError, TypeError) as exc:   # TypeError: a parameter of the wrong type
+        sys.exit(report("explorer", exc, rospy.logfatal))
     except RuntimeError as exc:
         rospy.logfatal(str(exc))
         sys.exit(1)

@@ -10,6 +10,7 @@ that returned nothing clears that far (open space becomes known; exploration nee
 """
 from __future__ import annotations
 
+import math
 import sys
 import threading
 
@@ -21,7 +22,7 @@ from nav_msgs.msg import MapMetaData
 from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 from sensor_msgs.msg import LaserScan
 
-from path_planning.errors import PathPlanningError, report
+from path_planning.errors import ParamError, PathPlanningError, report
 from path_planning.geometry import compose, inverse
 from path_planning.mapping.mapper import MapperConfig, MultiRobotMapper
 from path_planning.ros.conversions import pose2d_of, set_yaw
@@ -39,15 +40,15 @@ class MapperNode:
         correct = bool(rospy.get_param("~correct", True))
         self.pose_frame = str(rospy.get_param("~pose_frame", "odom"))
         if self.pose_frame not in ("odom", "map"):
-            raise ValueError(f"~pose_frame must be odom (wheel odometry) or map (the simulator's ground truth), "
+            raise ParamError(f"~pose_frame must be odom (wheel odometry) or map (the simulator's ground truth), "
                              f"got {self.pose_frame!r}")
         if not self.robots or not all(isinstance(r, str) and r for r in self.robots):
-            raise ValueError(f"~robots must be a non-empty list of robot names, got {self.robots!r}")
+            raise ParamError(f"~robots must be a non-empty list of robot names, got {self.robots!r}")
         if not self.interval > 0:
-            raise ValueError(f"~map_update_interval must be > 0 s, got {self.interval}")
+            raise ParamError(f"~map_update_interval must be > 0 s, got {self.interval}")
         missing = float(rospy.get_param("~missing_data_ray_length", 0.0))
         if not (math.isfinite(missing) and missing >= 0):
-            raise ValueError(f"~missing_data_ray_length must be a finite number >= 0 m, got {missing}")
+            raise ParamError(f"~missing_data_ray_length must be a finite number >= 0 m, got {missing}")
         self.mapper = MultiRobotMapper(MapperConfig(correct=correct, missing_ray_length=missing))
         self.lock = threading.Lock()
         self.buffer = tf2_ros.Buffer(rospy.Duration(10.0))
