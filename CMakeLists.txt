@@ -15,6 +15,7 @@ catkin_add_env_hooks(50.${PROJECT_NAME}_venv SHELLS sh DIRECTORY ${CMAKE_CURRENT
 catkin_install_python(PROGRAMS
   scripts/explorer
   scripts/fleet
+  scripts/frontier_explorer
   scripts/map_saver
   scripts/map_server
   scripts/mapper
@@ -49,6 +50,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/mapping.test)
   add_rostest(test/move_base.test)
   add_rostest(test/prueba1_prm.test)
+  add_rostest(test/real_robot.test)
   add_rostest(test/prueba1_rrt.test)
   add_rostest(test/sim_bad_input.test)
   add_rostest(test/sim_clock.test)
@@ -67,9 +69,11 @@ if(CATKIN_ENABLE_TESTING)
       get_filename_component(TB3_DATA "${dir}/testdata/turtlebot3" ABSOLUTE)
     endif()
   endforeach()
-  if(NOT TB3_DATA)
+  if(TB3_DATA)
+    add_rostest(test/tb3_map.test ARGS tb3:=${TB3_DATA})
+  else()
     set(TB3_DATA "none")
-    message(STATUS "shared/testdata/turtlebot3 not found: test/tb3_world.test will skip")
+    message(STATUS "shared/testdata/turtlebot3 not found: test/tb3_world.test will skip, test/tb3_map.test is not run")
   endif()
   add_rostest(test/tb3_world.test ARGS tb3:=${TB3_DATA})
 endif()
