@@ -1,5 +1,16 @@
 #!/usr/bin/python3
-"""Planner benchmark: every thesis query × algorithm × seeds, and OMPL on the same queries.
+"""Planner benchmark: the registry's planners against OMPL's on the thesis's queries (the default part),
+and the thesis's RRT/PRM rows (``--thesis``).
+
+Comparison (Planner Arena style): for every query, 50 seeds of our rrt_connect, lazy_prm (time to
+first solution, CPU) and of the anytime rrt_star, informed_rrt_star, prm_star (best cost at 10-100 ms
+of CPU time, from each run's recorded cost history), against OMPL's RRTConnect, RRTstar,
+InformedRRTstar, PRMstar and BITstar behind the same validity checker and motion validator (one solve
+per CPU-time budget, a PlannerTerminationCondition on process time). OMPL 2.0.1's Python wheel has no
+LazyPRM, so lazy_prm runs alone. Every path is re-checked by the independent audit.
+Writes ``bench/results/planners.md`` (the table) and ``bench/results/cost_vs_time.png``.
+
+Thesis rows (``--thesis``):
 
 For each (query, planner): success rate, median and p90 planning time, median iterations and nodes,
 median path length and length/optimal (raw and shortcut-smoothed), and the count of invalid paths
@@ -10,7 +21,7 @@ validator, the way-out rule included) and the ratio our/OMPL median time is prin
 against iterations on a query with no path (feasibility precheck off), and the peak RSS of a
 ``plan`` process.
 
-Usage: bench/planners.py [--seeds 50] [--quick] [--no-ompl]
+Usage: bench/planners.py [--seeds 50] [--quick] [--no-ompl] [--thesis]
 """
 from __future__ import annotations
 
@@ -29,7 +40,7 @@ ROOT = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(ROOT, "src"))
 
 from path_planning.audit import audit_path  # noqa: E402
-from path_planning.collision import BoxChecker  # noqa: E402
+from path_planning.collision import exact_checker  # noqa: E402
 from path_planning.params import PlannerParams  # noqa: E402
 from path_planning.planners import plan  # noqa: E402
 from path_planning.planners.problem import Problem  # noqa: E402
@@ -56,7 +67,7 @@ class Env:
     def __init__(self, oset: str):
         t = time.perf_counter()
         self.world, self.oset = build_world(WORLD, oset, OBST)
-        self.checker = BoxChecker(self.world, 0.3)
+        self.checker = exact_checker(self.world, 0.3)
         self.build_s = time.perf_counter() - t
         self.region = self.oset.region
 
@@ -112,7 +123,9 @@ def ompl_modules():
         return None, str(exc)
 
 
-def run_ompl(name, e: Env, start, goal, seeds, optimal, region=None):
+def ompl_setup(e: Env, start, goal, region=None):
+    """OMPL's SpaceInformation over our checker: validity = our point test (start/goal exempt, as the
+    way-out rule), motion validator = our exact segment test with the way-out rule."""
     ob, og = ompl_modules()
     problem = Problem(e.checker, start, goal)
     problem.validate()  # sets the way-out flags for endpoints inside the margin
@@ -141,31 +154,44 @@ def run_ompl(name, e: Env, start, goal, seeds, optimal, region=None):
     mv = Motion(si)
     si.setMotionValidator(mv)
     si.setup()
+    si._keep = (mv, valid)   # the Python callbacks live as long as si
+    return ob, og, space, si
+
+
+def ompl_solve(ob, og, space, si, name, start, goal, seed, budget):
+    """One OMPL solve: (exact solution found, CPU seconds, path points or None)."""
+    ob.RNG.setSeed(int(seed) + 1)
+    pdef = ob.ProblemDefinition(si)
+    a = space.allocState()
+    a[0], a[1] = float(start[0]), float(start[1])
+    b = space.allocState()
+    b[0], b[1] = float(goal[0]), float(goal[1])
+    pdef.setStartAndGoalStates(a, b)
+    pdef.setOptimizationObjective(ob.PathLengthOptimizationObjective(si))
+    planner = getattr(og, name)(si)
+    planner.setProblemDefinition(pdef)
+    planner.setup()
+    c0 = time.process_time()
+    planner.solve(ob.PlannerTerminationCondition(lambda: time.process_time() - c0 >= budget))   # CPU, as ours
+    dt = time.process_time() - c0
+    if not pdef.hasExactSolution():
+        return False, dt, None
+    path = pdef.getSolutionPath()
+    pts = np.array([[path.getState(i)[0], path.getState(i)[1]] for i in range(path.getStateCount())])
+    return True, dt, pts
+
+
+def run_ompl(name, e: Env, start, goal, seeds, optimal, region=None):
+    ob, og, space, si = ompl_setup(e, start, goal, region)
     times, lengths, invalid, ok = [], [], 0, 0
     for s in seeds:
-        ob.RNG.setSeed(int(s) + 1)
-        pdef = ob.ProblemDefinition(si)
-        a = space.allocState()
-        a[0], a[1] = sx, sy
-        b = space.allocState()
-        b[0], b[1] = gx, gy
-        pdef.setStartAndGoalStates(a, b)
-        planner = getattr(og, name)(si)
-        planner.setProblemDefinition(pdef)
-        planner.setup()
-        c0 = time.process_time()
-        status = planner.solve(5.0)
-        dt = time.process_time() - c0
-        if not (pdef.hasExactSolution() if hasattr(pdef, "hasExactSolution") else pdef.hasSolution()):
+        found, dt, pts = ompl_solve(ob, og, space, si, name, start, goal, s, 5.0)
+        if not found:
             continue
         ok += 1
         times.append(dt)
-        path = pdef.getSolutionPath()
-        pts = np.array([[path.getState(i)[0], path.getState(i)[1]] for i in range(path.getStateCount())])
         lengths.append(float(np.hypot(*np.diff(pts, axis=0).T).sum()))
-        good, _ = audit_path(pts, e.world.boxes, 0.3, e.world.bounds)
-        invalid += 0 if good else 1
-        del status
+        invalid += 0 if audit_path(pts, e.world.boxes, 0.3, e.world.bounds)[0] else 1
     return dict(label=f"ompl {name}", n=len(seeds), ok=ok, t_med=med(times), t_p90=pct(times, 90), it=float("nan"),
                 nodes=float("nan"), L=med(lengths), L_opt=med(lengths) / optimal, Ls=float("nan"),
                 Ls_opt=float("nan"), invalid=invalid)
@@ -220,11 +246,145 @@ def plan_rss():
     print(f"\n`plan` process (maze r1, RRT, smoothed): exit {out.returncode}, peak RSS {max(peak, before) / 1024:.1f} MB")
 
 
+# --- the registry against OMPL ---------------------------------------------------------------------
+
+FIRST = (("rrt_connect", "RRTConnect"), ("lazy_prm", None))           # time to first solution
+ANYTIME = (("rrt_star", "RRTstar"), ("informed_rrt_star", "InformedRRTstar"), ("prm_star", "PRMstar"),
+           (None, "BITstar"))
+BUDGETS = (0.03, 0.1)                                                    # s of CPU time (the acceptance's)
+
+
+def ours_first(alg, e, start, goal, seeds):
+    times, ok, bad = [], 0, 0
+    for s in seeds:
+        r = plan(e.world, start, goal, PlannerParams(algorithm=alg, seed=s), checker=e.checker)
+        if r:
+            ok += 1
+            times.append(r.stats["solve_cpu_s"])
+            bad += 0 if audit_path(r.path, e.world.boxes, 0.3, e.world.bounds)[0] else 1
+    return ok, times, bad
+
+
+def ompl_first(name, e, start, goal, seeds):
+    ob, og, space, si = ompl_setup(e, start, goal)
+    times, ok, bad = [], 0, 0
+    for s in seeds:
+        found, dt, pts = ompl_solve(ob, og, space, si, name, start, goal, s, 5.0)
+        if found:
+            ok += 1
+            times.append(dt)
+            bad += 0 if audit_path(pts, e.world.boxes, 0.3, e.world.bounds)[0] else 1
+    return ok, times, bad
+
+
+def ours_anytime(alg, e, start, goal, seeds, optimal):
+    """Per budget: the cost ratios (inf without a solution yet) from each run's cost history."""
+    ratios = {t: [] for t in BUDGETS}
+    bad = 0
+    for s in seeds:
+        r = plan(e.world, start, goal, PlannerParams(algorithm=alg, seed=s, time_limit=max(BUDGETS), clock="cpu",
+                                                     iterations=10 ** 6), checker=e.checker)
+        hist = r.stats.get("cost_history", [])
+        for t in BUDGETS:
+            c = min([c for tt, c in hist if tt <= t], default=math.inf)
+            ratios[t].append(c / optimal)
+        if r:
+            bad += 0 if audit_path(r.path, e.world.boxes, 0.3, e.world.bounds)[0] else 1
+    return ratios, bad
+
+
+def ompl_anytime(name, e, start, goal, seeds, optimal):
+    ob, og, space, si = ompl_setup(e, start, goal)
+    ratios = {t: [] for t in BUDGETS}
+    bad = 0
+    for s in seeds:
+        for t in BUDGETS:
+            found, _, pts = ompl_solve(ob, og, space, si, name, start, goal, s, t)
+            ratios[t].append(float(np.hypot(*np.diff(pts, axis=0).T).sum()) / optimal if found else math.inf)
+            if found:
+                bad += 0 if audit_path(pts, e.world.boxes, 0.3, e.world.bounds)[0] else 1
+    return ratios, bad
+
+
+def compare(seeds, queries, have_ompl):
+    """Print and write the comparison table; plot median cost/optimal against time on the maze."""
+    lines = [f"{len(seeds)} seeds per row, clearance 0.3 m, same checker and motion validator for both; "
+             "bad = invalid paths by the independent audit.", "",
+             "Time to first solution (CPU, ms):", "",
+             "| query | planner | success | t50 | t90 | bad |", "|---|---|---|---|---|---|"]
+    curves = {}
+    for name, o_rrt, _, start, goal in queries:
+        e = env(o_rrt)
+        for ours, theirs in FIRST:
+            for label, fn in ((ours, ours_first), (theirs and "ompl " + theirs, ompl_first)):
+                if label is None or (label.startswith("ompl") and not have_ompl):
+                    continue
+                ok, times, bad = fn(label.replace("ompl ", ""), e, start, goal, seeds)
+                lines.append(f"| {name} | {label} | {ok}/{len(seeds)} | {med(times) * 1e3:.2f} | "
+                             f"{pct(times, 90) * 1e3:.2f} | {bad} |")
+                print(lines[-1], flush=True)
+                write_table(lines)
+    lines += ["", "Anytime: median cost / visibility optimum at each CPU-time budget (inf: under half the "
+              "runs have a solution yet):", "",
+              "| query | planner | " + " | ".join(f"{t * 1e3:.0f} ms" for t in BUDGETS) + " | solved@100ms | bad |",
+              "|---|---|" + "---|" * len(BUDGETS) + "---|---|"]
+    for name, o_rrt, _, start, goal in queries:
+        if name not in MAZE:
+            continue
+        e = env(o_rrt)
+        optimal = plan(e.world, start, goal, PlannerParams(algorithm="visibility"), checker=e.checker).length
+        for ours, theirs in ANYTIME:
+            for label, fn in ((ours, ours_anytime), (theirs and "ompl " + theirs, ompl_anytime)):
+                if label is None or (label.startswith("ompl") and not have_ompl):
+                    continue
+                ratios, bad = fn(label.replace("ompl ", ""), e, start, goal, seeds, optimal)
+                meds = [float(np.median(ratios[t])) for t in BUDGETS]
+                solved = sum(math.isfinite(v) for v in ratios[max(BUDGETS)])
+                curves[(name, label)] = meds
+                lines.append(f"| {name} | {label} | " + " | ".join(f"{m:.3f}" for m in meds) +
+                             f" | {solved}/{len(seeds)} | {bad} |")
+                print(lines[-1], flush=True)
+                write_table(lines)
+    write_table(lines)
+    if curves:
+        plot_curves(curves, os.path.join(HERE, "results", "cost_vs_time.png"))
+
+
+def write_table(lines):
+    os.makedirs(os.path.join(HERE, "results"), exist_ok=True)
+    with open(os.path.join(HERE, "results", "planners.md"), "w") as f:
+        f.write("# Planner benchmark (bench/planners.py)\n\n" + "\n".join(lines) + "\n")
+
+
+def plot_curves(curves, out):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    names = sorted({q for q, _ in curves})
+    fig, axes = plt.subplots(1, len(names), figsize=(6 * len(names), 4.5), squeeze=False)
+    for ax, q in zip(axes[0], names):
+        for (qq, label), meds in sorted(curves.items()):
+            if qq == q:
+                ys = [m if math.isfinite(m) else np.nan for m in meds]
+                ax.plot([t * 1e3 for t in BUDGETS], ys, "o-" if label.startswith("ompl") else "s--", label=label)
+        ax.axhline(1.01, color="0.6", lw=0.8, ls=":")
+        ax.axhline(1.05, color="0.6", lw=0.8, ls=":")
+        ax.set_xlabel("CPU time [ms]")
+        ax.set_ylabel("median cost / optimum")
+        ax.set_xlim(0, max(BUDGETS) * 1e3 * 1.05)
+        ax.set_title(f"{q}: cost against time (missing = under half solved)")
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out, dpi=100)
+    plt.close(fig)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--seeds", type=int, default=50)
     ap.add_argument("--quick", action="store_true", help="10 seeds, maze queries only")
     ap.add_argument("--no-ompl", action="store_true")
+    ap.add_argument("--thesis", action="store_true", help="the thesis's RRT/PRM rows, growth and RSS instead")
     args = ap.parse_args(argv)
     n_seeds = 10 if args.quick else args.seeds
     seeds = list(range(n_seeds))
@@ -236,6 +396,12 @@ def main(argv=None):
               f"  python3 -m venv --system-site-packages /tmp/benchvenv && /tmp/benchvenv/bin/pip install ompl==2.0.1\n"
               f"  /tmp/benchvenv/bin/python bench/planners.py\n"
               f"Running without the OMPL comparison.\n")
+    if not args.thesis:
+        compare(seeds, queries, have_ompl)
+        sys.stdout.flush()
+        if have_ompl:
+            os._exit(0)  # skip nanobind's leak report of the OMPL module at interpreter exit
+        return
     print(f"{n_seeds} seeds per row; clearance 0.3 m; t = CPU time to the first path, smoothing excluded (process_time: robust "
           f"on a shared machine; OMPL's threads included), checker built once per world; "
           f"bad = invalid paths by the independent dense audit (raw and smoothed)")
@@ -257,7 +423,8 @@ def main(argv=None):
              opt_p.length),
             ("prm expand", e_p, base.with_overrides(algorithm="prm", expand=True,
                                                     region=list(e_p.region) if e_p.region else None), opt_p.length),
-            ("rrt thesis-extr", e_r, PlannerParams(extraction="thesis").with_overrides(sigma=0.7), opt_r.length),
+            ("rrt thesis-extr", e_r, PlannerParams(algorithm="rrt", extraction="thesis").with_overrides(sigma=0.7),
+             opt_r.length),
         ]
         res = {}
         for label, e, p, opt in rows:

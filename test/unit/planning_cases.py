@@ -26,3 +26,29 @@ def env(oset: str):
     """(world, obstacle set, exact checker at 0.3 m), built once per test session."""
     world, s = build_world(WORLD, oset, OBSTACLES)
     return world, s, BoxChecker(world, 0.3)
+
+
+def audited_runs(algorithm, queries, seeds, **shared):
+    """Plan every query × seed with ``algorithm``; every success re-checked by the independent audit.
+    Returns {query: [PlanResult]}."""
+    import numpy as np
+    from path_planning.audit import audit_path
+    from path_planning.params import PlannerParams
+    from path_planning.planners import plan
+
+    out = {}
+    for name in queries:
+        o_rrt, _, start, goal = QUERIES[name]
+        world, _, checker = env(o_rrt)
+        runs = []
+        for s in seeds:
+            r = plan(world, start, goal, PlannerParams.from_dict(dict(algorithm=algorithm, seed=s, **shared)),
+                     checker=checker)
+            if r:
+                for path in (r.raw_path, r.path):
+                    ok, why = audit_path(path, world.boxes, 0.3, world.bounds, step=0.01)
+                    assert ok, (algorithm, name, s, why)
+                assert np.array_equal(r.path[0], start) and np.array_equal(r.path[-1], goal)
+            runs.append(r)
+        out[name] = runs
+    return out

@@ -87,8 +87,9 @@ def plan(world, start: Sequence[float], goal: Sequence[float], params: Optional[
     res.tree_nodes, res.tree_edges = graph.nodes, graph.edges.reshape(-1, 2).astype(int)
     res.stats.update(graph.stats)
     res.stats["stopped_by"] = stop.why
-    if stop.history:
-        res.stats["cost_history"] = [(round(t, 6), round(c, 6)) for t, c in stop.history]
+    if stop.history:   # seconds since this call began (on the termination's clock), best cost
+        offset = stop.t0 - (c0 if stop.clock_name == "cpu" else t0)
+        res.stats["cost_history"] = [(round(t + offset, 6), round(c, 6)) for t, c in stop.history]
     if params.extraction == "thesis":
         path, why = extract_thesis(graph, problem, params.planner.walk_radius)
         failed = Status.EXTRACTION_FAILED if graph.goal is not None else Status.BUDGET_EXHAUSTED

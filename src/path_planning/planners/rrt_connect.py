@@ -2,7 +2,7 @@
 
 Each iteration draws a uniform sample, EXTENDs the tree whose turn it is one step (at most ``sigma``
 metres) toward it, and then CONNECTs the other tree toward the new node: steps of ``sigma`` along the
-straight line from its nearest node, all checked in one vectorized call, keeping the free prefix.
+straight line from its nearest node, until it gets there or a step is blocked.
 When the connection reaches the new node the trees meet and the search ends; the trees then swap
 roles. The path is start tree → joining edge → goal tree. Not optimal (smooth it); fast to a first
 solution, and the registry's default planner with a large iteration budget.
@@ -55,28 +55,24 @@ class _Tree:
         return len(self.x)
 
 
-def _steps(ax: float, ay: float, bx: float, by: float, sigma: float) -> np.ndarray:
-    """Points every ``sigma`` from a toward b, ending exactly at b (a excluded)."""
-    d = math.hypot(bx - ax, by - ay)
-    k = max(1, math.ceil(d / sigma - 1e-9))
-    t = np.arange(1, k + 1) / k
-    return np.column_stack([ax + t * (bx - ax), ay + t * (by - ay)])
-
-
 def _connect(tree: _Tree, problem: Problem, qx: float, qy: float, sigma: float) -> tuple:
-    """Grow ``tree`` from its nearest node toward (qx, qy) in ``sigma`` steps; (reached, last node).
-    When it reaches the point, the point itself is not added: the last node's segment to it is free."""
-    near = tree.index.nearest((qx, qy))
-    ax, ay = tree.x[near], tree.y[near]
-    pts = _steps(ax, ay, qx, qy, sigma)
-    starts = np.vstack([[ax, ay], pts[:-1]])
-    free = problem.edges_free(starts, pts)
-    reached = bool(free.all())
-    n_ok = len(pts) - 1 if reached else int(np.argmin(free))
-    last = near
-    for x, y in pts[:n_ok].tolist():
-        last = tree.add(x, y, last)
-    return reached, last
+    """Grow ``tree`` from its nearest node toward (qx, qy) in ``sigma`` steps until it gets there or a
+    step is blocked; (reached, last node). When it reaches the point, the point itself is not added:
+    the last node's segment to it is free."""
+    last = tree.index.nearest((qx, qy))
+    ax, ay = tree.x[last], tree.y[last]
+    d = math.hypot(qx - ax, qy - ay)
+    k = max(1, math.ceil(d / sigma - 1e-9))
+    edge_free = problem.edge_free
+    for i in range(1, k + 1):
+        t = i / k
+        bx, by = ax + t * (qx - ax), ay + t * (qy - ay)
+        if not edge_free((tree.x[last], tree.y[last]), (bx, by)):
+            return False, last
+        if i == k:
+            return True, last
+        last = tree.add(bx, by, last)
+    return True, last
 
 
 def solve(problem: Problem, p: Params, rng: np.random.Generator, stop: Termination) -> SearchGraph:

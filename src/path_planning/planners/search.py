@@ -23,10 +23,13 @@ class SearchGraph:
     goal: Optional[int]          # None: the goal was never added/linked
     reason: str = ""
     stats: dict = field(default_factory=dict)
+    path: Optional[np.ndarray] = None   # set by planners that keep their own best path (the anytime ones)
 
 
 def extract_astar(graph: SearchGraph) -> Tuple[Optional[np.ndarray], str]:
-    """Shortest start→goal path over the graph's edges (A*)."""
+    """Shortest start→goal path over the graph's edges (A*), or the planner's own best path."""
+    if graph.path is not None:
+        return graph.path, ""
     if graph.goal is None:
         return None, graph.reason or "the goal is not in the graph"
     idx = astar(graph.nodes, graph.edges, graph.start, graph.goal)
