@@ -14,6 +14,8 @@ catkin_add_env_hooks(50.${PROJECT_NAME}_venv SHELLS sh DIRECTORY ${CMAKE_CURRENT
 # Every executable in scripts/ (test/unit/test_package.py checks that none is missing).
 catkin_install_python(PROGRAMS
   scripts/explorer
+  scripts/fleet
+  scripts/frontier_explorer
   scripts/map_saver
   scripts/map_server
   scripts/mapper
@@ -23,6 +25,7 @@ catkin_install_python(PROGRAMS
   scripts/run_monitor
   scripts/sim_node
   scripts/world_markers
+  scripts/world_info
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 
@@ -39,16 +42,35 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/bad_params.test)
   add_rostest(test/bag_record.test)
   add_rostest(test/crossing.test)
+  add_rostest(test/fleet_corners.test)
+  add_rostest(test/fleet_corridor.test)
+  add_rostest(test/fleet_three.test)
   add_rostest(test/goal_topic.test)
   add_rostest(test/map_planning.test)
   add_rostest(test/mapping.test)
   add_rostest(test/move_base.test)
   add_rostest(test/prueba1_prm.test)
+  add_rostest(test/real_robot.test)
   add_rostest(test/prueba1_rrt.test)
   add_rostest(test/sim_bad_input.test)
   add_rostest(test/sim_clock.test)
   add_rostest(test/sim_motion.test)
   add_rostest(test/sim_multi.test)
   add_rostest(test/sim_sensors.test)
+  add_rostest(test/two_hosts.test)
   add_rostest(test/world_markers.test)
+  # The stock TurtleBot3 worlds are third-party test data outside the package: where they are found
+  # (PATH_PLANNING_SHARED, /work/shared, the repo's ../shared), their rostest runs; elsewhere it is skipped.
+  set(TB3_DATA "")
+  foreach(dir "$ENV{PATH_PLANNING_SHARED}" "/work/shared" "${CMAKE_CURRENT_SOURCE_DIR}/../shared")
+    if(NOT TB3_DATA AND NOT dir STREQUAL "" AND EXISTS "${dir}/testdata/turtlebot3/worlds/turtlebot3_world.world")
+      get_filename_component(TB3_DATA "${dir}/testdata/turtlebot3" ABSOLUTE)
+    endif()
+  endforeach()
+  if(TB3_DATA)
+    add_rostest(test/tb3_map.test ARGS tb3:=${TB3_DATA})
+    add_rostest(test/tb3_world.test ARGS tb3:=${TB3_DATA})
+  else()
+    message(STATUS "shared/testdata/turtlebot3 not found: test/tb3_world.test and test/tb3_map.test are skipped")
+  endif()
 endif()

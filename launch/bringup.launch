@@ -5,8 +5,9 @@
   <arg name="sim" default="true" doc="start the simulator (false: use one that is already running; the r1_/r2_ poses are then not applied)"/>
   <arg name="gui" default="false" doc="open the pybullet window"/>
   <arg name="rtf" default="1.0" doc="simulator real-time factor; 0 = as fast as possible"/>
-  <arg name="world" default="$(find path_planning)/worlds/mundo.world" doc="Gazebo SDF world"/>
-  <arg name="map" default="$(find path_planning)/maps/mapa.yaml" doc="map served on /map for Rviz (map_server format)"/>
+  <arg name="world" default="$(find path_planning)/worlds/mundo.world" doc="Gazebo SDF world, for the simulator, the planners, the map and the markers (model:// through GAZEBO_MODEL_PATH)"/>
+  <arg name="bounds" default="" doc="planning bounds 'x_min x_max y_min y_max', m; empty: the world's (its WORLD.yaml, else its extent + 0.5 m)"/>
+  <arg name="map" default="$(eval find('path_planning') + '/maps/mapa.yaml' if arg('world').endswith('/mundo.world') else '')" doc="map served on /map (map_server format); empty: the world rasterized (the default for any world but mundo.world)"/>
   <arg name="obstacles" default="prueba1" doc="virtual obstacle set for both robots (params/obstacles.yaml)"/>
   <arg name="obstacles_r1" default="$(arg obstacles)" doc="r1's obstacle set (Prueba 3 PRM: prueba3_prm_r1)"/>
   <arg name="obstacles_r2" default="$(arg obstacles)" doc="r2's obstacle set (Prueba 3 PRM: prueba3_prm_r2)"/>
@@ -20,6 +21,8 @@
   <arg name="sigma_r2" default="0.7" doc="r2's RRT step, m"/>
   <arg name="iterations_r1" default="1000" doc="r1's sample budget"/>
   <arg name="iterations_r2" default="1000" doc="r2's sample budget"/>
+  <arg name="early_stop_r1" default="" doc="r1's PRM stopping rule near the goal (false: all n samples, Prueba 3); empty: planner.yaml's"/>
+  <arg name="early_stop_r2" default="" doc="r2's PRM stopping rule near the goal; empty: planner.yaml's"/>
   <arg name="extraction" default="astar" doc="astar | thesis"/>
   <arg name="smooth" default="false" doc="shortcut-smooth both paths"/>
   <arg name="retries" default="2" doc="replanning attempts with the next seed after 'no path' (0: the thesis's single attempt)"/>
@@ -54,6 +57,8 @@
 
   <include file="$(find path_planning)/launch/includes/planner.launch.xml">
     <arg name="robot" value="r1"/>
+    <arg name="world" value="$(arg world)"/>
+    <arg name="bounds" value="$(arg bounds)"/>
     <arg name="algorithm" value="$(arg algorithm_r1)"/>
     <arg name="map_source" value="$(arg map_source_r1)"/>
     <arg name="allow_unknown" value="$(arg allow_unknown)"/>
@@ -62,6 +67,7 @@
     <arg name="seed" value="$(arg seed_r1)"/>
     <arg name="sigma" value="$(arg sigma_r1)"/>
     <arg name="iterations" value="$(arg iterations_r1)"/>
+    <arg name="early_stop" value="$(arg early_stop_r1)"/>
     <arg name="extraction" value="$(arg extraction)"/>
     <arg name="smooth" value="$(arg smooth)"/>
     <arg name="visualize_growth" value="$(arg visualize_growth)"/>
@@ -71,6 +77,8 @@
   </include>
   <include file="$(find path_planning)/launch/includes/planner.launch.xml">
     <arg name="robot" value="r2"/>
+    <arg name="world" value="$(arg world)"/>
+    <arg name="bounds" value="$(arg bounds)"/>
     <arg name="algorithm" value="$(arg algorithm_r2)"/>
     <arg name="map_source" value="$(arg map_source_r2)"/>
     <arg name="allow_unknown" value="$(arg allow_unknown)"/>
@@ -79,6 +87,7 @@
     <arg name="seed" value="$(arg seed_r2)"/>
     <arg name="sigma" value="$(arg sigma_r2)"/>
     <arg name="iterations" value="$(arg iterations_r2)"/>
+    <arg name="early_stop" value="$(arg early_stop_r2)"/>
     <arg name="extraction" value="$(arg extraction)"/>
     <arg name="smooth" value="$(arg smooth)"/>
     <arg name="visualize_growth" value="$(arg visualize_growth)"/>

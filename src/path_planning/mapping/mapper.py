@@ -10,31 +10,14 @@ another robot are left out, so that robots do not map each other. ROS-free.
 """
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, field
-from typing import Dict, Optional, Sequence, Tuple
+from dataclasses import dataclass
+from typing import Dict, Optional, Sequence
 
 import numpy as np
 
+from path_planning.geometry import Pose, compose, inverse
 from path_planning.mapping.grid import GridSpec, LogOddsGrid, SensorModel
 from path_planning.mapping.matcher import CorrelativeMatcher, MatchResult, MatcherConfig
-
-Pose = Tuple[float, float, float]
-
-
-def compose(a: Sequence[float], b: Sequence[float]) -> Pose:
-    """a ⊕ b for planar poses (x, y, yaw)."""
-    c, s = math.cos(a[2]), math.sin(a[2])
-    return (a[0] + c * b[0] - s * b[1], a[1] + s * b[0] + c * b[1], wrap(a[2] + b[2]))
-
-
-def inverse(a: Sequence[float]) -> Pose:
-    c, s = math.cos(a[2]), math.sin(a[2])
-    return (-c * a[0] - s * a[1], s * a[0] - c * a[1], wrap(-a[2]))
-
-
-def wrap(a: float) -> float:
-    return math.atan2(math.sin(a), math.cos(a))
 
 
 @dataclass(frozen=True)
@@ -44,6 +27,7 @@ class MapperConfig:
     correct: bool = True             # scan-to-map pose correction on/off
     robot_radius: float = 0.20       # m: beams ending this close to another robot are dropped
     min_scans_before_matching: int = 3  # per robot: the first scans build the map they match against
+    missing_ray_length: float = 0.0  # m: a beam that returned nothing clears this far (0: it changes nothing)
     grid: GridSpec = GridSpec()
     model: SensorModel = SensorModel()
     matcher: MatcherConfig = MatcherConfig()
@@ -108,7 +92,8 @@ class MultiRobotMapper:
             if result:
                 pose = result.pose
                 t.accepted += 1
-        self.grid.insert_scan(compose(pose, t.scan_offset), ranges, angles, range_min, range_max)
+        self.grid.insert_scan(compose(pose, t.scan_offset), ranges, angles, range_min, range_max,
+                              self.config.missing_ray_length)
         t.pose, t.last_odom = pose, odom_pose
         t.map_to_odom = compose(pose, inverse(odom_pose))
         t.scans += 1
@@ -124,7 +109,7 @@ class MultiRobotMapper:
             ey = sy + ranges * np.sin(syaw + angles)
             for ox, oy, _ in others:
                 near = np.hypot(ex - ox, ey - oy) < self.config.robot_radius
-                ranges[near] = np.inf  # as if nothing returned: no hit, no clearing
+                ranges[near] = np.nan  # dropped: no hit, no clearing (not even as a missing ray)
         return ranges
 
     def _track(self, name: str) -> RobotTrack:

@@ -4,10 +4,12 @@ Subscribes ``/<robot>/scan`` for every robot of ``~robots``; the scan's odometry
 (``<robot>/odom → <scan frame>`` at the scan's stamp). Publishes latched ``/map`` and
 ``/map_metadata`` at most every ``~map_update_interval`` s, ``/<robot>/mapped_pose`` (the corrected
 base pose, per scan) and, with ``~publish_tf``, the corrected ``map → <robot>/odom`` at 20 Hz.
+``~pose_frame`` map takes each scan's pose from tf ``map → scan`` (the simulator's ground truth) in
+place of odometry: mapping with known poses. ``~missing_data_ray_length`` (m, default 0): a beam
+that returned nothing clears that far (open space becomes known; exploration needs it).
 """
 from __future__ import annotations
 
-import math
 import sys
 import threading
 
@@ -19,22 +21,11 @@ from nav_msgs.msg import MapMetaData
 from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 from sensor_msgs.msg import LaserScan
 
-from path_planning.mapping.mapper import MapperConfig, MultiRobotMapper, compose, inverse
+from path_planning.errors import PathPlanningError, report
+from path_planning.geometry import compose, inverse
+from path_planning.mapping.mapper import MapperConfig, MultiRobotMapper
+from path_planning.ros.conversions import pose2d_of, set_yaw
 from path_planning.ros.map_msgs import metadata, to_msg
-
-
-def _yaw(q) -> float:
-    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
-
-
-def _pose2d(tf: TransformStamped):
-    t = tf.transform
-    return (t.translation.x, t.translation.y, _yaw(t.rotation))
-
-
-def _set_yaw(q, yaw: float) -> None:
-    q.x = q.y = 0.0
-    q.z, q.w = math.sin(yaw / 2.0), math.cos(yaw / 2.0)
 
 
 class MapperNode:
@@ -46,11 +37,18 @@ class MapperNode:
         self.publish_tf = bool(rospy.get_param("~publish_tf", True))
         self.interval = float(rospy.get_param("~map_update_interval", 2.0))
         correct = bool(rospy.get_param("~correct", True))
+        self.pose_frame = str(rospy.get_param("~pose_frame", "odom"))
+        if self.pose_frame not in ("odom", "map"):
+            raise ValueError(f"~pose_frame must be odom (wheel odometry) or map (the simulator's ground truth), "
+                             f"got {self.pose_frame!r}")
         if not self.robots or not all(isinstance(r, str) and r for r in self.robots):
             raise ValueError(f"~robots must be a non-empty list of robot names, got {self.robots!r}")
         if not self.interval > 0:
             raise ValueError(f"~map_update_interval must be > 0 s, got {self.interval}")
-        self.mapper = MultiRobotMapper(MapperConfig(correct=correct))
+        missing = float(rospy.get_param("~missing_data_ray_length", 0.0))
+        if not (math.isfinite(missing) and missing >= 0):
+            raise ValueError(f"~missing_data_ray_length must be a finite number >= 0 m, got {missing}")
+        self.mapper = MultiRobotMapper(MapperConfig(correct=correct, missing_ray_length=missing))
         self.lock = threading.Lock()
         self.buffer = tf2_ros.Buffer(rospy.Duration(10.0))
         self.listener = tf2_ros.TransformListener(self.buffer)
@@ -71,7 +69,7 @@ class MapperNode:
                       "publishing" if self.publish_tf else "not publishing")
 
     def on_scan(self, scan: LaserScan, robot: str) -> None:
-        odom_frame = f"{robot}/odom"
+        odom_frame = f"{robot}/odom" if self.pose_frame == "odom" else self.map_frame
         try:
             odom_scan = self.buffer.lookup_transform(odom_frame, scan.header.frame_id, scan.header.stamp,
                                                      rospy.Duration(0.5))
@@ -80,8 +78,8 @@ class MapperNode:
         except (tf2_ros.LookupException, tf2_ros.ExtrapolationException, tf2_ros.ConnectivityException) as exc:
             rospy.logwarn_throttle(5.0, "%s mapper: scan skipped, no transform: %s", robot, exc)
             return
-        offset = _pose2d(base_scan)
-        odom_base = compose(_pose2d(odom_scan), inverse(offset))
+        offset = pose2d_of(base_scan)
+        odom_base = compose(pose2d_of(odom_scan), inverse(offset))
         ranges = np.asarray(scan.ranges, dtype=float)
         angles = scan.angle_min + scan.angle_increment * np.arange(ranges.size)
         with self.lock:
@@ -92,7 +90,7 @@ class MapperNode:
         msg = PoseStamped()
         msg.header.stamp, msg.header.frame_id = scan.header.stamp, self.map_frame
         msg.pose.position.x, msg.pose.position.y = pose[0], pose[1]
-        _set_yaw(msg.pose.orientation, pose[2])
+        set_yaw(msg.pose.orientation, pose[2])
         self.pose_pubs[robot].publish(msg)
 
     def publish_map(self, _event=None) -> None:
@@ -117,7 +115,7 @@ class MapperNode:
             tf = TransformStamped()
             tf.header.stamp, tf.header.frame_id, tf.child_frame_id = stamp, self.map_frame, f"{name}/odom"
             tf.transform.translation.x, tf.transform.translation.y = x, y
-            _set_yaw(tf.transform.rotation, yaw)
+            set_yaw(tf.transform.rotation, yaw)
             out.append(tf)
         if out:
             self.broadcaster.sendTransform(out)
@@ -127,7 +125,6 @@ def main(argv=None):
     rospy.init_node("mapper")
     try:
         MapperNode()
-    except ValueError as exc:
-        rospy.logfatal("mapper: %s", exc)
-        sys.exit(2)
+    except PathPlanningError as exc:
+        sys.exit(report("mapper", exc, rospy.logfatal))
     rospy.spin()
