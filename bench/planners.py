@@ -306,14 +306,16 @@ def ompl_anytime(name, e, start, goal, seeds, optimal):
     return ratios, bad
 
 
-def compare(seeds, queries, have_ompl):
-    """Print and write the comparison table; plot median cost/optimal against time on the maze."""
-    lines = [f"{len(seeds)} seeds per row, clearance 0.3 m, same checker and motion validator for both; "
-             "bad = invalid paths by the independent audit.", "",
-             "Time to first solution (CPU, ms):", "",
-             "| query | planner | success | t50 | t90 | bad |", "|---|---|---|---|---|---|"]
+def compare(seeds, queries, have_ompl, part="both", anytime_seeds=None):
+    """Print and write the comparison table(s); plot median cost/optimal against time on the maze.
+    ``part`` first | anytime | both: time to first solution -> results/planners.md, anytime ->
+    results/planners_anytime.md (``anytime_seeds`` seeds, default the same)."""
+    head = ["clearance 0.3 m, same checker and motion validator for both; bad = invalid paths by the "
+            "independent audit.", ""]
+    lines = head + [f"Time to first solution (CPU, ms), {len(seeds)} seeds per row:", "",
+                    "| query | planner | success | t50 | t90 | bad |", "|---|---|---|---|---|---|"]
     curves = {}
-    for name, o_rrt, _, start, goal in queries:
+    for name, o_rrt, _, start, goal in (queries if part in ("first", "both") else ()):
         e = env(o_rrt)
         for ours, theirs in FIRST:
             for label, fn in ((ours, ours_first), (theirs and "ompl " + theirs, ompl_first)):
@@ -323,8 +325,11 @@ def compare(seeds, queries, have_ompl):
                 lines.append(f"| {name} | {label} | {ok}/{len(seeds)} | {med(times) * 1e3:.2f} | "
                              f"{pct(times, 90) * 1e3:.2f} | {bad} |")
                 print(lines[-1], flush=True)
-                write_table(lines)
-    lines += ["", "Anytime: median cost / visibility optimum at each CPU-time budget (inf: under half the "
+                write_table(lines, "planners.md")
+    if part == "first":
+        return
+    seeds = anytime_seeds or seeds
+    lines = head + [f"Anytime, {len(seeds)} seeds per row: median cost / visibility optimum at each CPU-time budget (inf: under half the "
               "runs have a solution yet):", "",
               "| query | planner | " + " | ".join(f"{t * 1e3:.0f} ms" for t in BUDGETS) + " | solved@100ms | bad |",
               "|---|---|" + "---|" * len(BUDGETS) + "---|---|"]
@@ -344,15 +349,14 @@ def compare(seeds, queries, have_ompl):
                 lines.append(f"| {name} | {label} | " + " | ".join(f"{m:.3f}" for m in meds) +
                              f" | {solved}/{len(seeds)} | {bad} |")
                 print(lines[-1], flush=True)
-                write_table(lines)
-    write_table(lines)
+                write_table(lines, "planners_anytime.md")
     if curves:
         plot_curves(curves, os.path.join(HERE, "results", "cost_vs_time.png"))
 
 
-def write_table(lines):
+def write_table(lines, name):
     os.makedirs(os.path.join(HERE, "results"), exist_ok=True)
-    with open(os.path.join(HERE, "results", "planners.md"), "w") as f:
+    with open(os.path.join(HERE, "results", name), "w") as f:
         f.write("# Planner benchmark (bench/planners.py)\n\n" + "\n".join(lines) + "\n")
 
 
@@ -385,6 +389,8 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true", help="10 seeds, maze queries only")
     ap.add_argument("--no-ompl", action="store_true")
     ap.add_argument("--thesis", action="store_true", help="the thesis's RRT/PRM rows, growth and RSS instead")
+    ap.add_argument("--part", choices=("first", "anytime", "both"), default="both")
+    ap.add_argument("--anytime-seeds", type=int, help="seeds of the anytime part (default: --seeds)")
     args = ap.parse_args(argv)
     n_seeds = 10 if args.quick else args.seeds
     seeds = list(range(n_seeds))
@@ -397,7 +403,8 @@ def main(argv=None):
               f"  /tmp/benchvenv/bin/python bench/planners.py\n"
               f"Running without the OMPL comparison.\n")
     if not args.thesis:
-        compare(seeds, queries, have_ompl)
+        compare(seeds, queries, have_ompl, args.part,
+                list(range(args.anytime_seeds)) if args.anytime_seeds else None)
         sys.stdout.flush()
         if have_ompl:
             os._exit(0)  # skip nanobind's leak report of the OMPL module at interpreter exit

@@ -52,3 +52,26 @@ def audited_runs(algorithm, queries, seeds, **shared):
             runs.append(r)
         out[name] = runs
     return out
+
+
+def anytime_contract(algorithm):
+    """An anytime planner's contract: audited on every query over seeds; its recorded cost never
+    increases and ends at the returned path's length; a cost target ends it early."""
+    import pytest
+    from path_planning.params import PlannerParams
+    from path_planning.planners import Status, plan
+
+    for name, rs in audited_runs(algorithm, sorted(QUERIES), range(8), iterations=1500).items():
+        assert sum(bool(r) for r in rs) >= (6 if name in MAZE else 8), (name, [r.reason for r in rs if not r])
+        assert all(r or r.status is Status.BUDGET_EXHAUSTED for r in rs)
+    world, _, checker = env("prueba2:4,1,7")
+    start, goal = QUERIES["prueba2/r1"][2:]
+    r = plan(world, start, goal, PlannerParams(algorithm=algorithm, seed=2, iterations=1500), checker=checker)
+    costs = [c for _, c in r.stats["cost_history"]]
+    assert r and costs == sorted(costs, reverse=True) and costs[-1] == pytest.approx(r.raw_length, rel=1e-6)
+    world, _, checker = env("prueba1")
+    start, goal = QUERIES["prueba1/r2"][2:]
+    opt = plan(world, start, goal, PlannerParams(algorithm="visibility"), checker=checker).length
+    r = plan(world, start, goal, PlannerParams(algorithm=algorithm, seed=1, iterations=20000, cost_target=1.3 * opt),
+             checker=checker)
+    assert r and r.raw_length <= 1.3 * opt and "target" in r.stats["stopped_by"] and r.iterations < 20000

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..paramspec import ParamSet, param
+from ..paramspec import param
 from . import rrt_star
 from .problem import Problem
 from .search import SearchGraph
@@ -25,15 +25,10 @@ ITERATIONS = 3000
 
 
 @dataclass(frozen=True)
-class Params(ParamSet):
-    """Informed RRT* (RRT*'s parameters, plus the incumbent's shortcut attempts)."""
+class Params(rrt_star.Params):
+    """Informed RRT*: RRT*'s parameters, plus the incumbent's shortcut attempts."""
 
     PREFIX = NAME
-    sigma: float = param(1.5, "longest step toward a sample (OMPL's range); also caps the rewiring radius", "m",
-                         0.0, 20.0, lo_open=True, fix=" (metres, > 0)")
-    goal_bias: float = param(0.05, "probability of steering toward the goal (before the first solution)", "",
-                             0.0, 1.0, fix=" (a probability)")
-    rewire_factor: float = param(1.1, "rewiring radius over the theoretical minimum gamma*", "", 1.0, 10.0)
     shortcuts: int = param(60, "random shortcut attempts on each new incumbent path (0: none)", "", 0, 10 ** 5,
                            integer=True)
 

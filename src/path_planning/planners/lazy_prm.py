@@ -5,15 +5,13 @@ a path could be, so it answers fast in open worlds. Edge verdicts are kept acros
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
-from sklearn.neighbors import KDTree
 
 from ..paramspec import ParamSet, param
 from .graph import astar
-from .prm import _draw_kept
+from .prm_star import grow_samples, knn_pairs
 from .problem import Problem
 from .search import SearchGraph
 from .termination import Termination
@@ -38,25 +36,17 @@ class Params(ParamSet):
 def solve(problem: Problem, p: Params, rng: np.random.Generator, stop: Termination) -> SearchGraph:
     """Node 0 is the start, the last node the goal; the returned edges are the checked-free ones."""
     stats = {"edge_checks": 0}
-    clearance = problem.checker.clearance
     kept = np.zeros((0, 2))
     verdict: dict = {}           # (a, b) coordinates -> free, kept across rebuilds
     nodes = np.vstack([problem.start, problem.goal])
-    good = np.zeros((0, 2), dtype=int)
     while not stop.exhausted(len(kept)):
-        want = min(max(p.initial_samples, len(kept)), stop.iterations - len(kept))
-        more = _draw_kept(problem, rng, want, clearance, stats)
+        more = grow_samples(problem, rng, kept, p.initial_samples, stop, stats)
         if len(more) == 0:
             break
         kept = np.concatenate([kept, more])
         nodes = np.vstack([problem.start, kept, problem.goal])
         n = len(nodes)
-        q = min(n, p.neighbours + 1)
-        _, nbr = KDTree(nodes).query(nodes, k=q)
-        i = np.repeat(np.arange(n), q - 1)
-        j = nbr[:, 1:].ravel()
-        keys = np.unique(np.minimum(i, j).astype(np.int64) * n + np.maximum(i, j))
-        edges = np.column_stack([keys // n, keys % n]).astype(int)
+        edges = knn_pairs(nodes, p.neighbours)
         alive = np.ones(len(edges), dtype=bool)
         pos = {(int(a), int(b)): e for e, (a, b) in enumerate(edges.tolist())}
         while not stop.exhausted(len(kept)):
@@ -78,8 +68,7 @@ def solve(problem: Problem, p: Params, rng: np.random.Generator, stop: Terminati
                 return g
             for pr in bad:
                 alive[pos[pr]] = False
-    good = np.zeros((0, 2), dtype=int)
-    g = SearchGraph(nodes, good, len(kept), len(kept), 0, None,
+    g = SearchGraph(nodes, np.zeros((0, 2), dtype=int), len(kept), len(kept), 0, None,
                     reason=f"the lazy roadmap does not connect start and goal within {stop.why or 'the budget'} "
                            f"({len(nodes)} nodes)")
     g.stats = stats

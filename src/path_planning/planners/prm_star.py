@@ -36,17 +36,28 @@ class Params(ParamSet):
     k_factor: float = param(1.0, "neighbour count over the theoretical k(n) = e(1+1/d)log n", "", 0.2, 10.0)
 
 
-def link_all(problem: Problem, nodes: np.ndarray, k: int) -> np.ndarray:
-    """Undirected edges from each node to its k nearest neighbours whose segment is free (each pair once)."""
+def knn_pairs(nodes: np.ndarray, k: int) -> np.ndarray:
+    """(E, 2) undirected index pairs (lo, hi), each once: every node with its k nearest neighbours."""
     n = len(nodes)
     q = min(n, k + 1)
     _, nbr = KDTree(nodes).query(nodes, k=q)
     i = np.repeat(np.arange(n), q - 1)
     j = nbr[:, 1:].ravel()
     keys = np.unique(np.minimum(i, j).astype(np.int64) * n + np.maximum(i, j))
-    a, b = keys // n, keys % n
-    free = problem.edges_free(nodes[a], nodes[b])
-    return np.column_stack([a[free], b[free]]).astype(int)
+    return np.column_stack([keys // n, keys % n]).astype(int)
+
+
+def grow_samples(problem: Problem, rng: np.random.Generator, kept: np.ndarray, first: int, stop: Termination,
+                 stats: dict) -> np.ndarray:
+    """The next batch: as many free samples again as there are (``first`` at the start), within budget."""
+    want = min(max(first, len(kept)), stop.iterations - len(kept))
+    return _draw_kept(problem, rng, want, problem.checker.clearance, stats)
+
+
+def link_all(problem: Problem, nodes: np.ndarray, k: int) -> np.ndarray:
+    """Undirected edges from each node to its k nearest neighbours whose segment is free (each pair once)."""
+    pairs = knn_pairs(nodes, k)
+    return pairs[problem.edges_free(nodes[pairs[:, 0]], nodes[pairs[:, 1]])]
 
 
 def path_cost(nodes: np.ndarray, idx) -> float:
@@ -57,13 +68,11 @@ def path_cost(nodes: np.ndarray, idx) -> float:
 def solve(problem: Problem, p: Params, rng: np.random.Generator, stop: Termination) -> SearchGraph:
     """Rounds of doubling; node 0 is the start, the last node the goal. ``iterations`` counts samples."""
     stats: dict = {}
-    clearance = problem.checker.clearance
     kept = np.zeros((0, 2))
     best, best_path, rounds = math.inf, None, 0
     nodes, edges = np.vstack([problem.start, problem.goal]), np.zeros((0, 2), dtype=int)
     while not stop.exhausted(len(kept)):
-        want = min(max(p.initial_samples, len(kept)), stop.iterations - len(kept))
-        more = _draw_kept(problem, rng, want, clearance, stats)
+        more = grow_samples(problem, rng, kept, p.initial_samples, stop, stats)
         if len(more) == 0:
             break
         kept = np.concatenate([kept, more])
