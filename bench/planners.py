@@ -172,7 +172,10 @@ def ompl_solve(ob, og, space, si, name, start, goal, seed, budget):
     planner.setProblemDefinition(pdef)
     planner.setup()
     c0 = time.process_time()
-    planner.solve(ob.PlannerTerminationCondition(lambda: time.process_time() - c0 >= budget))   # CPU, as ours
+    if name.startswith("PRM"):   # OMPL's PRMs grow the roadmap in a thread: a Python condition deadlocks (GIL)
+        planner.solve(budget)     # wall time
+    else:
+        planner.solve(ob.PlannerTerminationCondition(lambda: time.process_time() - c0 >= budget))   # CPU, as ours
     dt = time.process_time() - c0
     if not pdef.hasExactSolution():
         return False, dt, None
