@@ -190,7 +190,9 @@ def siding_candidates(checker, pose: Sequence[float], avoid_paths: Sequence[np.n
     gx, gy = np.meshgrid(g, g)
     pts = np.column_stack([gx.ravel(), gy.ravel()]) + np.asarray(pose[:2], dtype=float)
     d0 = np.linalg.norm(pts - np.asarray(pose[:2], dtype=float), axis=1)
-    keep = d0 <= r
+    x0, x1, y0, y1 = checker.bounds   # inside the bounds by a margin: a robot overshoots a little
+    m = p.safe_distance
+    keep = (d0 <= r) & (pts[:, 0] >= x0 + m) & (pts[:, 0] <= x1 - m) & (pts[:, 1] >= y0 + m) & (pts[:, 1] <= y1 - m)
     for path in avoid_paths:
         keep &= point_to_polyline(pts, path) >= p.safe_distance + p.siding_margin
     for q in avoid_points:

@@ -226,6 +226,8 @@ def test_sidings_lie_outside_every_band_and_in_free_space():
     assert all(checker.point_free(*c) for c in cands[:50])
     d = np.linalg.norm(cands - [2.0, 0.0], axis=1)
     assert np.all(np.diff(d) >= -1e-9)
+    x0, x1, y0, y1 = checker.bounds   # a robot that overshoots a siding stays inside the bounds
+    assert np.all((cands[:, 0] >= x0 + 0.5) & (cands[:, 0] <= x1 - 0.5) & (cands[:, 1] >= y0 + 0.5) & (cands[:, 1] <= y1 - 0.5))
 
 
 def test_geometry_helpers_and_params():
