@@ -109,7 +109,13 @@ def test_bag_replayed_into_rviz_shows_both_paths(prueba2_run, ros_env, tmp_path)
         time.sleep(2)
         launch = subprocess.Popen(["roslaunch", "path_planning", "view_bag.launch", f"bag:={prueba2_run['bag']}",
                                    "pause:=true"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
-        time.sleep(12)
+        # Rviz is drawn once the view is no longer the bare black screen (a loaded host takes a while).
+        deadline = time.time() + 120
+        before = (0, 10 ** 9)
+        while time.time() < deadline and before[1] > 10000:
+            time.sleep(3)
+            before = _colour_pixels(_screenshot(display, env, str(tmp_path / "before.png")))
+        time.sleep(3)
         before = _colour_pixels(_screenshot(display, env, str(tmp_path / "before.png")))
         launch.terminate()
         launch.wait(30)
