@@ -172,26 +172,27 @@ def test_bad_queries_are_statuses_naming_the_point_and_wall(start, goal, status,
 
 
 def test_never_valid_world_fails_fast():
-    """A world that is all obstacle, and one whose start is walled in: failure statuses in < 0.2 s."""
+    """A world that is all obstacle, and one whose start is walled in: failure statuses before any
+    sampling (the speed itself is bench/planners.py's; CPU time here only guards against a hang)."""
     solid = World(boxes=(Box("block", 0.0, 0.0, 12.0, 12.0),))
-    t = time.perf_counter()
+    t = time.process_time()
     res = plan(solid, (1.0, 1.0), (-1.0, -1.0), PlannerParams(algorithm="rrt", seed=0))
-    assert res.status is Status.START_IN_COLLISION and time.perf_counter() - t < 0.2
+    assert res.status is Status.START_IN_COLLISION and res.iterations == 0 and time.process_time() - t < 1.0
     cage = World(boxes=(Box("n", 0, 1, 2.2, 0.2), Box("s", 0, -1, 2.2, 0.2), Box("e", 1, 0, 0.2, 2.2), Box("w", -1, 0, 0.2, 2.2)))
     checker = BoxChecker(cage, 0.3)
     for alg in registry.names():
-        t = time.perf_counter()
+        t = time.process_time()
         res = plan(cage, (0.0, 0.0), (4.0, 4.0), PlannerParams(algorithm=alg, seed=0, iterations=100000), checker=checker)
-        assert res.status is Status.INFEASIBLE and time.perf_counter() - t < 0.2
+        assert res.status is Status.INFEASIBLE and time.process_time() - t < 1.0
         assert "different free regions" in res.reason and res.iterations == 0
 
 
 def test_all_seven_prueba2_obstacles_close_r1_in_and_every_draw_is_feasible():
     world, _, checker = env("prueba2_all")
-    t = time.perf_counter()
+    t = time.process_time()
     res = plan(world, (0.0, -1.5), (5.0, -4.5), RRT.with_overrides(seed=0), checker=checker)
-    assert res.status is Status.INFEASIBLE and "different free regions" in res.reason
-    assert time.perf_counter() - t < 0.2
+    assert res.status is Status.INFEASIBLE and "different free regions" in res.reason and res.iterations == 0
+    assert time.process_time() - t < 1.0     # the 50 ms figure is bench/planners.py's
     # the precheck is an over-approximation: it never rejects a query that has a path
     for digits in ("1,2,3", "4,1,7", "5,6,7", "2,2,2", "5,5,5"):
         world, _, checker = env("prueba2:" + digits)
