@@ -102,6 +102,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--robots", type=int, nargs="+", default=[2, 4, 8, 16])
     ap.add_argument("--seeds", type=int, default=10, help="seeds per N (N = 16: at most 3)")
+    ap.add_argument("--first-seed", type=int, default=1, help="seeds are first-seed, first-seed + 1, ...")
     ap.add_argument("--algorithm", default="rrt")
     ap.add_argument("--t-max", type=float, default=900.0, help="s of sim time before a run counts as failed")
     a = ap.parse_args(argv)
@@ -109,7 +110,7 @@ def main(argv=None):
     print(f"{'N':>3} | seeds | success | arrived | contacts | deadlocks | gave way | makespan s (median) | "
           f"driven / optimal | planner CPU s/robot")
     for n in a.robots:
-        seeds = range(1, 1 + (min(a.seeds, 3) if n >= 16 else a.seeds))
+        seeds = range(a.first_seed, a.first_seed + (min(a.seeds, 3) if n >= 16 else a.seeds))
         rows = [run(world, n, s, a.algorithm, a.t_max) for s in seeds]
         ok = [r for r in rows if "arrived" in r]
         for s, r in zip(seeds, rows):
