@@ -50,6 +50,7 @@ class TwoHostsTest(unittest.TestCase):
                    CMAKE_PREFIX_PATH=os.pathsep.join(without_first_copy("CMAKE_PREFIX_PATH")),
                    PYTHONPATH=os.pathsep.join([os.path.join(self.copy, "src")] + without_first_copy("PYTHONPATH")))
         env.pop("ROS_HOSTNAME", None)
+        env.pop("ROS_LOG_DIR", None)   # the first host's log folder (make test sets one) is not on host 2
         self.log = open(os.path.join(self.tmp, "host2.log"), "w")
         self.host2 = subprocess.Popen(
             ["rosrun", "path_planning", "fleet", os.path.join(self.copy, "params", "fleet.yaml"), "sim:=false",

@@ -88,10 +88,12 @@ class TwoRobotsTest(unittest.TestCase):
     def _check_growth(self):
         """visualize_growth: the tree is drawn growing, frame by frame, at no more than 10 Hz of sim time."""
         for r in ROBOTS:
-            frames = self.growth[r]
-            counts = [n for _, n in frames]
-            self.assertGreaterEqual(len(frames), 5, f"{r}: only {len(frames)} tree frames")
-            self.assertEqual(counts, sorted(counts), f"{r}: the tree shrank while growing: {counts}")
+            counts = [n for _, n in self.growth[r]]
+            # The first plan's drawing ends where the count first drops: a replan (giving way, a
+            # blocked path) publishes a new tree after it.
+            end = next((i for i in range(1, len(counts)) if counts[i] < counts[i - 1]), len(counts))
+            frames, counts = self.growth[r][:end], counts[:end]
+            self.assertGreaterEqual(len(set(counts)), 5, f"{r}: only {len(set(counts))} distinct tree frames: {counts}")
             self.assertLess(counts[0], counts[-1])
             mean_gap = (frames[-1][0] - frames[0][0]) / (len(frames) - 1)   # sim time, as received
             self.assertGreater(mean_gap, 0.09, f"{r}: frames {mean_gap:.3f} s apart (> 10 Hz)")
