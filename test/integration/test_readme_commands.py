@@ -18,11 +18,24 @@ def readme_commands():
     text = open(os.path.join(ROOT, "README.md")).read()
     cmds = []
     for block in re.findall(r"```bash\n(.*?)```", text, re.S):
-        for line in block.splitlines():
+        model_path = ""   # a block's `export GAZEBO_MODEL_PATH=...` holds for its later commands
+        for line in block.replace("\\\n", " ").splitlines():
             line = line.split("  #")[0].strip()
             if line and not line.startswith("#"):
-                cmds.append(line)
+                cmds.append(line if line.startswith("export") or not model_path else f"{model_path} {line}")
+                if line.startswith("export GAZEBO_MODEL_PATH="):
+                    model_path = line.split(None, 1)[1]
     return cmds
+
+
+def shared_dir():
+    for d in (os.environ.get("PATH_PLANNING_SHARED"), "/work/shared", os.path.join(ROOT, "..", "shared")):
+        if d and os.path.isdir(d):
+            return os.path.abspath(d)
+    return None
+
+
+EXTERNAL = ("turtlebot3_bringup", "amcl")   # a real TurtleBot3's packages, not installed here
 
 
 def run(cmd, cwd=ROOT, timeout=120):
@@ -43,8 +56,27 @@ def test_readme_has_commands():
 @needs_ros
 @pytest.mark.parametrize("cmd", readme_commands())
 def test_readme_command(cmd, tmp_path):
+    if "../shared" in cmd:
+        shared = shared_dir()
+        if shared is None:
+            pytest.skip("the shared TurtleBot3 data is absent")
+        cmd = cmd.replace("$PWD/../shared", shared).replace("../shared", shared)
+    env = ""
+    if cmd.startswith("GAZEBO_MODEL_PATH="):
+        env, cmd = cmd.split(None, 1)
+        env = f"export {env} && "
     words = shlex.split(cmd)
-    if words[0] == "make":
+    if any(pkg in words for pkg in EXTERNAL):
+        pytest.skip("a real TurtleBot3's command (its packages are not installed here)")
+    if words[0] == "export" or words[0] in ("rostopic", "rosservice"):
+        r = run(f"true" if words[0] == "export" else f"command -v {words[0]}")   # these need a running system
+    elif words[:3] == ["rosrun", "path_planning", "fleet"]:
+        r = run(f"rosrun path_planning fleet {shlex.quote(words[3])} --print")
+    elif words[0] == "python3" and words[1].startswith("bench/"):
+        r = run(f"python3 -m py_compile {words[1]}")
+    elif words[:3] == ["rosrun", "path_planning", "world_info"]:
+        r = run(env + cmd)
+    elif words[0] == "make":
         r = run(f"make -n {' '.join(words[1:])}")
     elif words[0] == "./menuTesis.sh":
         r = run("bash -n menuTesis.sh")                     # the menu's own tests drive its flags
@@ -54,12 +86,12 @@ def test_readme_command(cmd, tmp_path):
         r = run(cmd)
         assert os.path.realpath(r.stdout.strip()) == os.path.realpath(ROOT), r.stdout
     elif words[0] == "roslaunch":
-        r = run(f"roslaunch --dump-params {' '.join(shlex.quote(w) for w in words[1:])}")
+        r = run(env + f"roslaunch --dump-params {' '.join(shlex.quote(w) for w in words[1:])}")
         if r.returncode == 0 and "goal_r1:=none" in cmd:
             params = yaml.safe_load(r.stdout)
             assert params["/r1/planner/goal"] == "none" and params["/r2/planner/goal"] == "none", params
     elif words[:3] == ["rosrun", "path_planning", "plan"]:
-        r = run(cmd, cwd=str(tmp_path))                      # writes its --plot into the test's folder
+        r = run(env + cmd, cwd=str(tmp_path))                # writes its --plot into the test's folder
     elif words[:3] == ["rosrun", "path_planning", "world_markers"]:
         # a node that needs a master: its executable resolves and its module imports
         r = run("test -x \"$(rospack find path_planning)/scripts/world_markers\" && "
