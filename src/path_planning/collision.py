@@ -15,11 +15,23 @@ ROS-free.
 from __future__ import annotations
 
 import math
-from typing import Optional, Sequence, Tuple
+from typing import List, NamedTuple, Optional, Sequence, Tuple
 
 import numpy as np
 
 from .world import World
+
+
+class _Lattice(NamedTuple):
+    """Obstacle distances precomputed at the nodes of a square lattice (row-major ``values``)."""
+
+    x0: float
+    y0: float
+    h: float            # m, lattice step
+    nx: int
+    ny: int
+    slack: float        # m, the farthest a point lies from its nearest node (half the diagonal)
+    values: List[float]
 
 EPS = 1e-9  # a point exactly at the clearance is free (optimal paths touch the inflated boundary)
 
@@ -234,7 +246,7 @@ class BoxChecker(CollisionChecker):
                      self.cos[box], self.sin[box], self.half[box, 0], self.half[box, 1])
         np.minimum.at(field, jj * nx + ii, d)
         self._extend_lattice(field, x0, y0, h, nx, ny, cap)
-        self._lat = (x0, y0, h, nx, ny, h * math.sqrt(2.0) / 2.0 + 1e-12, field.tolist())
+        self._lat = _Lattice(x0, y0, h, nx, ny, h * math.sqrt(2.0) / 2.0 + 1e-12, field.tolist())
         self._lat_field = (x0, y0, h, field.reshape(ny, nx))
         self._lat_cap = cap
 
@@ -256,7 +268,7 @@ class BoxChecker(CollisionChecker):
         if not (x0 <= x <= x1 and y0 <= y <= y1):
             self.point_checks += 1
             return False
-        d, e, r = self._lat_d(x, y), self._lat[5], self.clearance
+        d, e, r = self._lat_d(x, y), self._lat.slack, self.clearance
         if d - e >= r:
             self.point_checks += 1
             return True
@@ -276,7 +288,7 @@ class BoxChecker(CollisionChecker):
         self.segment_checks += 1
         if not (x0 <= ax <= x1 and y0 <= ay <= y1 and x0 <= bx <= x1 and y0 <= by <= y1):
             return False
-        e, r = self._lat[5], self.clearance
+        e, r = self._lat.slack, self.clearance
         dx, dy = bx - ax, by - ay
         length = math.hypot(dx, dy)
         lo, hi = 0.0, length            # [lo, hi] is the part not yet proven free

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import List, Optional, Sequence, Tuple
+from typing import List, NamedTuple, Optional, Sequence, Tuple
 
 import numpy as np
 from scipy.ndimage import label
@@ -137,6 +137,16 @@ class Problem:
         return np.column_stack([rng.uniform(x0, x1, n), rng.uniform(y0, y1, n)])
 
 
+class _Prefetch(NamedTuple):
+    """Static-tree answers for targets[lo:hi], valid while the tree is the one built at ``version``."""
+
+    lo: int
+    hi: int
+    version: int
+    dist: List[float]
+    index: List[int]
+
+
 class NearestIndex:
     """Nearest neighbour among points added one at a time: a static KD-tree rebuilt every ``batch``
     insertions plus a vectorized scan of the (fewer than ``batch``) newest points. No Python loop
@@ -155,7 +165,7 @@ class NearestIndex:
         self.tree: Optional[cKDTree] = None
         self.tree_n = 0
         self.targets = targets
-        self._pf = (0, 0, -1, [], [])   # prefetched static-tree answers: lo, hi, tree version, d, i
+        self._pf = _Prefetch(0, 0, -1, [], [])
 
     def add(self, p) -> int:
         if self.n == len(self.z):
@@ -192,7 +202,7 @@ class NearestIndex:
             hi = min(len(self.targets), k + self.CHUNK)
             d, i = self.tree.query(self.targets[k:hi])
             lo, ver, dd, ii = k, self.tree_n, d.tolist(), i.tolist()
-            self._pf = (lo, hi, ver, dd, ii)
+            self._pf = _Prefetch(lo, hi, ver, dd, ii)
         return self._scan(q, dd[k - lo], ii[k - lo])
 
     @property
