@@ -6,6 +6,7 @@
   <arg name="gui" default="false" doc="open the pybullet window"/>
   <arg name="rtf" default="1.0" doc="simulator real-time factor; 0 = as fast as possible"/>
   <arg name="world" default="$(find path_planning)/worlds/mundo.world" doc="Gazebo SDF world, for the simulator, the planners, the map and the markers (model:// through GAZEBO_MODEL_PATH)"/>
+  <arg name="sim_world" default="$(arg world)" doc="the simulator's world (default: the planners'); another file puts obstacles there that the planners do not know, for their laser to find"/>
   <arg name="bounds" default="" doc="planning bounds 'x_min x_max y_min y_max', m; empty: the world's (its WORLD.yaml, else its extent + 0.5 m)"/>
   <arg name="map" default="$(eval find('path_planning') + '/maps/mapa.yaml' if arg('world').endswith('/mundo.world') else '')" doc="map served on /map (map_server format); empty: the world rasterized (the default for any world but mundo.world)"/>
   <arg name="obstacles" default="prueba1" doc="virtual obstacle set for both robots (params/obstacles.yaml)"/>
@@ -43,7 +44,7 @@
   <arg name="goal_r2" default="-0.5 -4.0" doc="r2 goal 'X Y' (Prueba 1: -0.5 -4.0); none: wait for a 2D Nav Goal"/>
 
   <include if="$(arg sim)" file="$(find path_planning)/launch/sim.launch">
-    <arg name="world" value="$(arg world)"/>
+    <arg name="world" value="$(arg sim_world)"/>
     <arg name="map" value="$(arg map)"/>
     <arg name="gui" value="$(arg gui)"/>
     <arg name="rtf" value="$(arg rtf)"/>

@@ -4,6 +4,7 @@ obstacles on top of it, a /map_updates patch the next plan avoids, and a MoveBas
 map without a contact."""
 import json
 import math
+import time
 import unittest
 
 import actionlib
@@ -114,7 +115,12 @@ class MapPlanningTest(unittest.TestCase):
         c.send_goal(g)
         self.assertTrue(c.wait_for_result(rospy.Duration(150)))
         self.assertEqual(c.get_state(), GoalStatus.SUCCEEDED, c.get_goal_status_text())
-        final = [r for r in results if r.get("final")][-1]
+        deadline = time.time() + 10.0       # the result topic and the action's result race each other
+        while time.time() < deadline and not any(r.get("final") for r in results):
+            time.sleep(0.05)
+        finals = [r for r in results if r.get("final")]
+        self.assertTrue(finals, "no final result on /r1/planner/result")
+        final = finals[-1]
         self.assertTrue(final["arrived"])
         self.assertEqual(final["contacts"], 0)
 

@@ -19,7 +19,7 @@ import numpy as np
 import rospy
 import tf2_geometry_msgs  # noqa: F401  (registers PoseStamped with tf2_ros.Buffer.transform)
 import tf2_ros
-from geometry_msgs.msg import PoseStamped
+from geometry_msgs.msg import PoseStamped, Twist
 from move_base_msgs.msg import MoveBaseAction, MoveBaseFeedback, MoveBaseResult
 from nav_msgs.srv import GetPlan, GetPlanResponse
 
@@ -83,6 +83,7 @@ class MoveBaseServer:
             return                              # replaced by a new goal: _on_goal follows
         with self._lock:
             self._requests.append(("cancel", None))
+        self.node.pub_cmd.publish(Twist())     # stop now; the control loop ends the goal on its next tick
 
     # -- conversions ---------------------------------------------------------------------------------
     def to_map(self, ps: PoseStamped, what: str) -> Tuple[float, float]:
