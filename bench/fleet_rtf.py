@@ -1,22 +1,26 @@
 #!/usr/bin/python3
 """The simulator's real-time factor under the full fleet bringup, as users run it: the generated
-fleet launch (simulator, a robot_state_publisher and a planner per robot, map server) at rtf:=0,
-N robots with random feasible goals in the thesis world (bench/fleet.py's queries). Prints, per N,
-sim seconds per wall second over the driving window, and the 1-minute load average (the machine may
-be shared).
+fleet launch (simulator, planners, map server, and a robot_state_publisher per robot if the launch
+starts them) at rtf:=0, N robots with random feasible goals in the thesis world (bench/fleet.py's
+queries).
 
-    source env.sh && nice python3 bench/fleet_rtf.py [--robots 2 8] [--seconds 30]
+The machine may be shared, so besides the wall-clock RTF (sim seconds per wall second over a window
+of sim time, with the 1-minute load average) it prints each process kind's CPU seconds per simulated
+second (utime + stime from /proc, all threads, over the same window), which does not depend on what
+else the host runs, and the RTF an idle machine would give: min(cores / all processes' CPU per sim s,
+1 / the simulator's) — the simulator is one thread, so the second term is its serial bound.
+
+    source env.sh && nice python3 bench/fleet_rtf.py [--robots 2 8] [--sim-seconds 60]
 """
 from __future__ import annotations
 
 import argparse
+import collections
+import json
 import os
-import signal
-import socket
 import subprocess
 import sys
 import tempfile
-import time
 
 import numpy as np
 import yaml
@@ -26,13 +30,11 @@ sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "src"))
 
 from fleet import random_queries  # noqa: E402  (bench/fleet.py)
+from launched import free_port, launched  # noqa: E402  (bench/launched.py)
 from path_planning.world import build_world  # noqa: E402
 
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+KINDS = ("sim_node", "planner_node", "robot_state_publisher", "map_server", "rosmaster", "rosout", "roslaunch")
+TICK = os.sysconf("SC_CLK_TCK")
 
 
 def fleet_file(n: int, seed: int, folder: str) -> str:
@@ -46,44 +48,118 @@ def fleet_file(n: int, seed: int, folder: str) -> str:
     return path
 
 
-def measure(n: int, seconds: float, seed: int) -> tuple:
+def kind_of(cmdline: list) -> str:
+    """The process kind of a command line (a ROS node's script or executable name)."""
+    for arg in cmdline[:3]:
+        base = os.path.basename(arg)
+        if base in KINDS:
+            return base
+    return os.path.basename(cmdline[0]) if cmdline else "?"
+
+
+def tree_cpu(root: int) -> dict:
+    """{pid: (kind, CPU s)} of ``root`` and all its descendants (roslaunch puts each node in a
+    session of its own, so they are found by parent pid)."""
+    procs = {}
+    for pid in os.listdir("/proc"):
+        if not pid.isdigit():
+            continue
+        try:
+            with open(f"/proc/{pid}/stat") as f:
+                fields = f.read().rsplit(")", 1)[1].split()
+            with open(f"/proc/{pid}/cmdline", "rb") as f:
+                cmd = [a.decode(errors="replace") for a in f.read().split(b"\0") if a]
+        except (OSError, IndexError):
+            continue
+        procs[int(pid)] = (int(fields[1]), kind_of(cmd), (int(fields[11]) + int(fields[12])) / TICK)
+    children = collections.defaultdict(list)
+    for pid, (ppid, _, _) in procs.items():
+        children[ppid].append(pid)
+    out, todo = {}, [root]
+    while todo:
+        pid = todo.pop()
+        if pid in procs:
+            out[pid] = procs[pid][1:]
+        todo.extend(children[pid])
+    return out
+
+
+def probe(root: int, robots: int, span: float) -> None:
+    """Run as a node under the fleet's master: once every robot's planner has published its plan (it
+    drives), sample the CPU of ``root``'s process tree at the next /clock and ``span`` sim s later;
+    print one JSON line (sim and wall seconds, load average, CPU s per process)."""
+    import threading
+    import time
+
+    import rospy
+    from nav_msgs.msg import Path
+    from rosgraph_msgs.msg import Clock
+
+    planned = set()
+    marks = []
+    samples = []
+    done = threading.Event()
+
+    def on_plan(_msg, name):
+        planned.add(name)
+
+    def on_clock(msg):
+        t = msg.clock.to_sec()
+        if not marks and len(planned) == robots and not samples:
+            marks.extend([t, t + span])
+        if marks and t >= marks[0]:
+            marks.pop(0)
+            samples.append((t, time.time(), os.getloadavg()[0], tree_cpu(root)))
+            if not marks:
+                done.set()
+
+    rospy.init_node("rtf_probe", disable_signals=True)
+    for i in range(robots):
+        rospy.Subscriber(f"/robot{i}/plan", Path, on_plan, callback_args=f"robot{i}")
+    rospy.Subscriber("/clock", Clock, on_clock, queue_size=1)
+    done.wait()
+    (s0, w0, _, c0), (s1, w1, load, c1) = samples
+    cpu = {pid: (kind, c1[pid][1] - c) for pid, (kind, c) in c0.items() if pid in c1}
+    print(json.dumps({"sim": s1 - s0, "wall": w1 - w0, "load": load, "cpu": cpu}))
+
+
+def measure(n: int, span: float, seed: int) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{free_port()}", ROS_HOME=tmp)
-        launch = subprocess.Popen(["rosrun", "path_planning", "fleet", fleet_file(n, seed, tmp), "rtf:=0",
-                                   f"results_dir:={tmp}"], env=env, stdout=subprocess.DEVNULL,
-                                  stderr=subprocess.DEVNULL, start_new_session=True)
-        probe = ("import time, rospy\n"
-                 "from rosgraph_msgs.msg import Clock\n"
-                 "last = [0.0]\n"
-                 "rospy.init_node('rtf_probe', disable_signals=True)\n"
-                 "rospy.Subscriber('/clock', Clock, lambda m: last.__setitem__(0, m.clock.to_sec()))\n"
-                 "while last[0] < 5.0: time.sleep(0.05)\n"   # the planners are up and driving
-                 "s0, w0 = last[0], time.time()\n"
-                 f"time.sleep({seconds})\n"
-                 "print((last[0] - s0) / (time.time() - w0))\n")
-        try:
-            out = subprocess.run([sys.executable, "-c", probe], env=env, capture_output=True, text=True,
-                                 timeout=seconds + 300)
-            rtf = float(out.stdout.strip().splitlines()[-1]) if out.stdout.strip() else float("nan")
-        finally:
-            os.killpg(launch.pid, signal.SIGINT)
-            try:
-                launch.wait(60)
-            except subprocess.TimeoutExpired:
-                os.killpg(launch.pid, signal.SIGKILL)
-        return rtf, os.getloadavg()[0]
+        cmd = ["rosrun", "path_planning", "fleet", fleet_file(n, seed, tmp), "rtf:=0", f"results_dir:={tmp}"]
+        with launched(cmd, env) as launch:
+            code = f"import sys; sys.path.insert(0, {HERE!r}); import fleet_rtf; fleet_rtf.probe({launch.pid}, {n}, {span})"
+            out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=600)
+        if out.returncode != 0 or not out.stdout.strip():
+            raise RuntimeError(f"N={n}: the probe failed: {out.stderr[-2000:]}")
+        return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def report(n: int, r: dict, cores: int) -> None:
+    per_kind = collections.defaultdict(lambda: [0, 0.0])
+    for kind, cpu in r["cpu"].values():
+        per_kind[kind][0] += 1
+        per_kind[kind][1] += cpu / r["sim"]
+    total = sum(v for _, v in per_kind.values())
+    sim = per_kind.get("sim_node", [0, float("nan")])[1]
+    idle = min(cores / total, 1.0 / sim)
+    print(f"N={n}: wall RTF {r['sim'] / r['wall']:.1f}x over {r['sim']:.0f} sim s, load average {r['load']:.1f}; "
+          f"idle {cores}-core RTF {idle:.1f}x (all processes {cores / total:.1f}x, simulator alone {1.0 / sim:.1f}x)")
+    print(f"    {'process kind':<24} {'count':>5} {'CPU s / sim s':>14}")
+    for kind, (count, cpu) in sorted(per_kind.items(), key=lambda kv: -kv[1][1]):
+        print(f"    {kind:<24} {count:>5} {cpu:>14.4f}")
+    print(f"    {'total':<24} {sum(c for c, _ in per_kind.values()):>5} {total:>14.4f}", flush=True)
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--robots", type=int, nargs="+", default=[2, 8])
-    ap.add_argument("--seconds", type=float, default=30.0)
+    ap.add_argument("--sim-seconds", type=float, default=60.0, help="sim s measured per N")
     ap.add_argument("--seed", type=int, default=1)
     a = ap.parse_args(argv)
-    print(f"{'N':>3} | sim s / wall s (full bringup, rtf:=0) | load average")
+    cores = len(os.sched_getaffinity(0))
     for n in a.robots:
-        rtf, load = measure(n, a.seconds, a.seed)
-        print(f"{n:>3} | {rtf:>38.1f} | {load:.1f}", flush=True)
+        report(n, measure(n, a.sim_seconds, a.seed), cores)
 
 
 if __name__ == "__main__":

@@ -11,7 +11,7 @@ import rospy
 import rostest
 
 EXPECTED = {  # topic: minimum message count for a run of several sim seconds
-    "/tf": 100, "/tf_static": 2, "/r1/planner/markers": 1, "/r2/planner/markers": 1,
+    "/tf": 100, "/tf_static": 1, "/r1/planner/markers": 1, "/r2/planner/markers": 1,
     "/r1/plan": 1, "/r2/plan": 1, "/r1/odom": 100, "/r2/odom": 100, "/r1/scan": 10, "/r2/scan": 10,
     "/r1/planner/result": 1, "/r2/planner/result": 1, "/sim/contacts": 1,
 }
@@ -45,7 +45,10 @@ class BagRecordTest(unittest.TestCase):
         for topic, minimum in EXPECTED.items():
             self.assertIn(topic, info, f"{topic} missing from the bag; has {sorted(info)}")
             self.assertGreaterEqual(info[topic].message_count, minimum, f"{topic}: {info[topic].message_count} messages")
-        self.assertEqual(info["/tf_static"].connections, 2, "both robot_state_publishers' tf_static")
+        self.assertEqual(info["/tf_static"].connections, 1, "the simulator's tf_static (both robots' fixed links)")
+        with rosbag.Bag(bag) as b:
+            static = {t.child_frame_id for _, m, _ in b.read_messages(topics=["/tf_static"]) for t in m.transforms}
+        self.assertTrue({"r1/base_link", "r1/base_scan", "r2/base_link", "r2/base_scan"} <= static, static)
         self.assertNotIn("/clock", info, "rosbag play --clock makes the clock; a recorded one would fight it")
         # results in the bag are the final ones the monitor wrote
         with rosbag.Bag(bag) as b:

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """rostest: sim.launch with r1 and r2 — every topic in its robot's namespace, frames prefixed,
-tf2 resolves both robots' frames in map (through robot_state_publisher's tf_prefix) at their true
+tf2 resolves both robots' frames in map (the simulator's URDF tf, prefixed) at their true
 poses, and each robot obeys only its own cmd_vel."""
 import math
 import unittest
@@ -43,7 +43,7 @@ class SimMultiTest(unittest.TestCase):
             t = self.lookup(f"{r}/base_footprint").transform.translation
             self.assertAlmostEqual(t.x, x, delta=0.02)
             self.assertAlmostEqual(t.y, y, delta=0.02)
-            # robot_state_publisher with tf_prefix: fixed and wheel links under the robot's prefix
+            # the URDF's fixed and wheel links under the robot's prefix
             s = self.lookup(f"{r}/base_scan", f"{r}/base_footprint").transform.translation
             self.assertAlmostEqual(s.x, -0.032, places=3)
             self.assertAlmostEqual(s.z, 0.182, places=3)
@@ -82,6 +82,16 @@ class SimMultiTest(unittest.TestCase):
         t = self.lookup("r2/base_footprint").transform.translation
         self.assertAlmostEqual(t.x, x2, delta=0.01)
         self.assertAlmostEqual(t.y, y2, delta=0.01)
+        # r1's links, its wheels turned through about 10 rad, as robot_state_publisher gives them from
+        # the same joint states (the wheels at rest: the latest transforms of both are at one angle)
+        sim_sleep(1.0)
+        for link in ("base_scan", "imu_link", "caster_back_link", "wheel_left_link", "wheel_right_link"):
+            sim = self.lookup(f"r1/{link}", "r1/base_footprint").transform
+            ref = self.lookup(f"rsp_r1/{link}", "rsp_r1/base_footprint").transform
+            sign = 1.0 if sim.rotation.w * ref.rotation.w >= 0 else -1.0   # q and -q are one rotation
+            for a, b, k in ((sim.translation, ref.translation, 1.0), (sim.rotation, ref.rotation, sign)):
+                for axis in ("x", "y", "z"):
+                    self.assertAlmostEqual(getattr(a, axis), k * getattr(b, axis), places=5, msg=f"{link} {axis}")
 
 
 if __name__ == "__main__":

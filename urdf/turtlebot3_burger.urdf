@@ -10,8 +10,8 @@
          axle, so the robot rests on wheels and caster instead of balancing on the axle;
        * the caster is a sphere touching the floor (ROBOTIS's box reaches 4 mm below it), and the
          simulator gives it no friction (Gazebo makes it a ball joint: it rolls where ours slides).
-     One file for every robot: per-robot frames (r1/base_link, ...) come from robot_state_publisher's
-     tf_prefix. -->
+     One file for every robot: per-robot frames (r1/base_link, ...) come from the simulator, which
+     publishes this file's joints under the robot's tf prefix (or robot_state_publisher's tf_prefix). -->
 <robot name="turtlebot3_burger">
   <material name="dark"><color rgba="0.30 0.30 0.30 1.0"/></material>
   <material name="light_black"><color rgba="0.15 0.15 0.15 1.0"/></material>

@@ -7,6 +7,7 @@ import pytest
 
 pytest.importorskip("pybullet", reason="pybullet is not importable (it comes with the venv: make setup)")
 
+from path_planning.errors import SimError  # noqa: E402
 from path_planning.sim import RobotSpec, SimParams, SpawnError, resolve_paths  # noqa: E402
 from path_planning.sim.robot import Pose2D  # noqa: E402
 from path_planning.sim.simulator import Simulator  # noqa: E402
@@ -232,3 +233,38 @@ def test_simulators_are_independent_clients():
 
 def sim_x(sim):
     return sim.truth("r1").pose.x
+
+
+def _rotation(q):
+    x, y, z, w = q
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
+def test_urdf_frames_are_what_robot_state_publisher_gives(root):
+    """The Burger's fixed joints (for /tf_static) and its wheels at an angle (for /tf), as
+    robot_state_publisher computes them: origin, then the rotation about the joint axis."""
+    from path_planning.sim.robot import read_frames
+    frames = read_frames(os.path.join(root, "urdf", "turtlebot3_burger.urdf"))
+    fixed = {(f.parent, f.child): f for f in frames.fixed}
+    assert set(fixed) == {("base_footprint", "base_link"), ("base_link", "caster_back_link"),
+                          ("base_link", "imu_link"), ("base_link", "base_scan")}
+    scan = np.add(fixed[("base_footprint", "base_link")].xyz, fixed[("base_link", "base_scan")].xyz)
+    assert scan == pytest.approx([SCAN_X, 0.0, 0.182])
+    assert fixed[("base_link", "base_scan")].rotation == pytest.approx((0, 0, 0, 1))
+    left = frames.wheel("wheel_left_joint", 0.7)
+    assert (left.parent, left.child, left.xyz) == ("base_link", "wheel_left_link", (0.0, 0.08, 0.023))
+    rx = np.array([[1, 0, 0], [0, 0, 1], [0, -1, 0]])           # rpy (-pi/2, 0, 0)
+    rz = np.array([[math.cos(0.7), -math.sin(0.7), 0], [math.sin(0.7), math.cos(0.7), 0], [0, 0, 1]])
+    assert _rotation(left.rotation) == pytest.approx(rx @ rz, abs=1e-9)
+    assert np.linalg.norm(left.rotation) == pytest.approx(1.0)
+
+
+def test_urdf_with_another_moving_joint_is_refused(root, tmp_path):
+    from path_planning.sim.robot import read_frames
+    text = open(os.path.join(root, "urdf", "turtlebot3_burger.urdf")).read()
+    bad = tmp_path / "bad.urdf"
+    bad.write_text(text.replace('<joint name="scan_joint" type="fixed">', '<joint name="scan_joint" type="revolute">'))
+    with pytest.raises(SimError, match="scan_joint.*base_scan"):
+        read_frames(str(bad))

@@ -2,9 +2,13 @@
 
 Publishes what a TurtleBot3 in Gazebo gives, per robot ``rX``: ``/rX/odom`` (wheel odometry,
 ``rX/odom → rX/base_footprint``), ``/rX/scan`` (frame ``rX/base_scan``), ``/rX/joint_states``
-(the wheels, for robot_state_publisher), ``/rX/ground_truth`` (in ``map``) and tf
-``rX/odom → rX/base_footprint``; plus ``/clock`` and ``map → rX/odom`` (unless ``~publish_map_tf``
-is false, when a localization node such as the mapper publishes it). The latter is *perfect
+(the wheels), ``/rX/ground_truth`` (in ``map``) and tf ``rX/odom → rX/base_footprint``; plus
+``/clock`` and ``map → rX/odom`` (unless ``~publish_map_tf`` is false, when a localization node
+such as the mapper publishes it). It also publishes what robot_state_publisher would from the URDF
+(which stays on the parameter server as ``/rX/robot_description`` for rviz): the fixed joints
+(``rX/base_footprint → rX/base_link → rX/base_scan``, ...) once on the latched ``/tf_static``, and
+the wheel links at their joint angles in every robot's tf message: one process instead of one
+per robot, each of which looked its tf_prefix up on the master at every joint state. The latter is *perfect
 localization*: ground truth composed with the inverse odometry, so ``map → rX/base_footprint`` is
 always the true pose (identity while odometry is exact, since odometry starts at the spawn pose).
 Subscribes ``/rX/cmd_vel`` (saturated to the Burger's limits; the robot stops after ``cmd_timeout``
@@ -36,7 +40,7 @@ from path_planning.errors import PathPlanningError, SimError, report
 from path_planning.obstacle_layer import CLICKED_BOX_SIZE
 from path_planning.ros.conversions import set_yaw, yaw_of
 from path_planning.sim.params import SimParams, resolve_paths, robots_to_list
-from path_planning.sim.robot import LEFT_JOINT, RIGHT_JOINT, Pose2D
+from path_planning.sim.robot import LEFT_JOINT, RIGHT_JOINT, LinkFrame, Pose2D, read_frames
 from path_planning.world import load_world
 
 ODOM_COVARIANCE = [1e-3, 0, 0, 0, 0, 0,
@@ -68,11 +72,23 @@ def read_params() -> SimParams:
     return resolve_paths(SimParams.from_dict(raw))
 
 
+def _transform(name: str, link: LinkFrame, stamp=None) -> TransformStamped:
+    """A URDF joint's transform, its links under the robot's tf prefix ``name``."""
+    t = TransformStamped()
+    t.header.frame_id, t.child_frame_id = f"{name}/{link.parent}", f"{name}/{link.child}"
+    if stamp is not None:
+        t.header.stamp = stamp
+    t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = link.xyz
+    r = t.transform.rotation
+    r.x, r.y, r.z, r.w = link.rotation
+    return t
+
+
 class _RobotIO:
     """Preallocated messages and publishers of one robot (messages are reused: rospy serializes
     synchronously in publish(), in either publishing mode)."""
 
-    def __init__(self, name: str, params: SimParams, lidar):
+    def __init__(self, name: str, params: SimParams, lidar, frames):
         self.name = name
         self.odom_frame = f"{name}/odom"
         self.base_frame = f"{name}/base_footprint"
@@ -105,6 +121,12 @@ class _RobotIO:
         self.tf_map = TransformStamped()
         self.tf_map.header.frame_id = params.map_frame
         self.tf_map.child_frame_id = self.odom_frame
+        self.frames = frames
+        self.tf_wheels = [_transform(name, frames.wheel(j, 0.0)) for j in (LEFT_JOINT, RIGHT_JOINT)]
+
+    def transforms(self, map_tf: bool) -> list:
+        """The robot's transforms in the shared tf message (filled in place at each odometry tick)."""
+        return ([self.tf_map] if map_tf else []) + [self.tf_odom] + self.tf_wheels
 
 
 class SimNode:
@@ -127,10 +149,13 @@ class SimNode:
         self.clock_pub = publisher("/clock", Clock, None if sync else 10)
         self.tf_pub = publisher("/tf", TFMessage, None if sync else 100)
         self.contacts_pub = rospy.Publisher("~contacts", DiagnosticArray, queue_size=10, latch=True)
-        self.io = {n: _RobotIO(n, params, sim.lidar) for n in sim.robot_names}
-        # one TFMessage for every robot's map -> odom and odom -> base_footprint, filled in place
-        self._tf = TFMessage([t for n in sim.robot_names for t in
-                              ((self.io[n].tf_map, self.io[n].tf_odom) if params.publish_map_tf else (self.io[n].tf_odom,))])
+        frames = read_frames(params.urdf)
+        self.io = {n: _RobotIO(n, params, sim.lidar, frames) for n in sim.robot_names}
+        # one TFMessage for every robot's map -> odom, odom -> base_footprint and wheels, filled in place
+        self._tf = TFMessage([t for n in sim.robot_names for t in self.io[n].transforms(params.publish_map_tf)])
+        self.tf_static_pub = rospy.Publisher("/tf_static", TFMessage, queue_size=1, latch=True)
+        self.tf_static_pub.publish(TFMessage([_transform(n, link, rospy.Time.from_sec(sim.time))
+                                              for n in sim.robot_names for link in frames.fixed]))
         self.clock_every = max(1, int(round(1.0 / (params.clock_rate * sim.period))))
         for n in sim.robot_names:
             rospy.Subscriber(f"/{n}/cmd_vel", Twist, self._on_cmd_vel, callback_args=n, queue_size=1)
@@ -245,7 +270,7 @@ class SimNode:
             self._publish_contacts(state, t)
 
     def _publish_odom(self, r, stamp) -> None:
-        """Fill and publish the robot's odom, ground truth and joint states; fill its two transforms
+        """Fill and publish the robot's odom, ground truth and joint states; fill its transforms
         (published by ``publish`` in the one TFMessage)."""
         io = self.io[r.name]
         o, g = r.odom, r.truth
@@ -275,6 +300,10 @@ class SimNode:
         tm.header.stamp = stamp
         tm.transform.translation.x, tm.transform.translation.y = corr.x, corr.y
         set_yaw(tm.transform.rotation, corr.yaw)
+        for tw, joint, angle in zip(io.tf_wheels, (LEFT_JOINT, RIGHT_JOINT), o.wheel_angles):
+            tw.header.stamp = stamp
+            r = tw.transform.rotation
+            r.x, r.y, r.z, r.w = io.frames.wheel(joint, angle).rotation
 
     # --- contacts ---------------------------------------------------------------------------
 

@@ -1,5 +1,6 @@
 """The differential-drive robot as the simulator needs it: geometry read from the URDF, wheel
-kinematics, and wheel odometry integrated from the wheel joint angles.
+kinematics, wheel odometry integrated from the wheel joint angles, and the URDF's link frames (what
+robot_state_publisher would publish: its fixed joints, and the wheels at their joint angles).
 
 Odometry follows the usual encoder model (Siegwart & Nourbakhsh, Introduction to Autonomous Mobile
 Robots, §5.2.4): each wheel's increment r·Δφ, optionally scaled by (1 + ε) with ε ~ N(0, σ) to model
@@ -12,7 +13,7 @@ import os
 import tempfile
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
-from typing import Optional, Tuple
+from typing import Dict, Optional, Tuple
 
 import numpy as np
 
@@ -110,6 +111,85 @@ def read_geometry(urdf_path: str) -> RobotGeometry:
         link = j.find("parent").get("link")
     return RobotGeometry(wheel_radius=radius, wheel_separation=abs(yl - yr),
                          scan_offset=(float(offset[0]), float(offset[1]), float(offset[2])))
+
+
+Quaternion = Tuple[float, float, float, float]   # (x, y, z, w)
+
+
+def quaternion_from_rpy(roll: float, pitch: float, yaw: float) -> Quaternion:
+    """URDF's rpy (fixed axes: roll about x, then pitch about y, then yaw about z) as a quaternion."""
+    cr, sr = math.cos(roll / 2.0), math.sin(roll / 2.0)
+    cp, sp = math.cos(pitch / 2.0), math.sin(pitch / 2.0)
+    cy, sy = math.cos(yaw / 2.0), math.sin(yaw / 2.0)
+    return (sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy, cr * cp * sy - sr * sp * cy,
+            cr * cp * cy + sr * sp * sy)
+
+
+def quaternion_multiply(a: Quaternion, b: Quaternion) -> Quaternion:
+    """The rotation ``a`` then ``b`` in a's frame (Hamilton product a·b)."""
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    return (aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz)
+
+
+@dataclass(frozen=True)
+class LinkFrame:
+    """A joint's transform: ``child``'s frame in ``parent``'s (URDF link names, no tf prefix)."""
+
+    parent: str
+    child: str
+    xyz: Tuple[float, float, float]
+    rotation: Quaternion
+
+
+@dataclass(frozen=True)
+class _Wheel:
+    parent: str
+    child: str
+    xyz: Tuple[float, float, float]
+    origin: Quaternion
+    axis: Tuple[float, float, float]   # unit, in the joint frame
+
+
+@dataclass(frozen=True)
+class RobotFrames:
+    """The URDF's link tree as tf needs it: every fixed joint once (for /tf_static), and the wheel
+    joints' transforms at given angles (for /tf, with the odometry)."""
+
+    fixed: Tuple[LinkFrame, ...]
+    wheels: Dict[str, _Wheel]
+
+    def wheel(self, joint: str, angle: float) -> LinkFrame:
+        """The wheel link's frame in its parent with joint ``joint`` at ``angle`` rad."""
+        w = self.wheels[joint]
+        s = math.sin(angle / 2.0)
+        turn = (w.axis[0] * s, w.axis[1] * s, w.axis[2] * s, math.cos(angle / 2.0))
+        return LinkFrame(w.parent, w.child, w.xyz, quaternion_multiply(w.origin, turn))
+
+
+def read_frames(urdf_path: str) -> RobotFrames:
+    """The fixed joints and the two wheel joints of the URDF. SimError for any other moving joint:
+    the simulator moves only the wheels, so nothing would publish that link's frame."""
+    root = ET.parse(urdf_path).getroot()
+    fixed, wheels = [], {}
+    for j in root.findall("joint"):
+        name, kind = j.get("name"), j.get("type")
+        parent, child = j.find("parent").get("link"), j.find("child").get("link")
+        xyz, rpy = _origin(j, urdf_path)
+        xyz = tuple(float(v) for v in xyz)
+        origin = quaternion_from_rpy(*rpy)
+        if kind == "fixed":
+            fixed.append(LinkFrame(parent, child, xyz, origin))
+        elif name in (LEFT_JOINT, RIGHT_JOINT):
+            axis_el = j.find("axis")
+            axis = np.array([float(v) for v in (axis_el.get("xyz") if axis_el is not None else "1 0 0").split()])
+            axis = tuple(float(v) for v in axis / np.linalg.norm(axis))
+            wheels[name] = _Wheel(parent, child, xyz, origin, axis)
+        else:
+            raise SimError(f"{urdf_path}: joint '{name}' ({kind}) moves, but the simulator moves only "
+                           f"{LEFT_JOINT} and {RIGHT_JOINT}: nothing would publish link '{child}'")
+    return RobotFrames(tuple(fixed), wheels)
 
 
 def urdf_for_pybullet(urdf_path: str) -> str:
