@@ -41,14 +41,17 @@ def inverse(a: Sequence[float]) -> Pose:
 
 def closest_on_polyline(points, poly) -> Tuple[np.ndarray, np.ndarray]:
     """For each of ``points`` (N, 2): the closest point of every segment of the polyline ``poly``
-    (K ≥ 2 points), shape (N, K-1, 2), and its distance, shape (N, K-1)."""
+    (K ≥ 2 points), shape (N, K-1, 2), and its distance, shape (N, K-1). Coordinates apart, with no
+    np.clip, einsum or norm: each control step calls this for every peer, on a few points."""
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
     poly = np.asarray(poly, dtype=float).reshape(-1, 2)
-    a, ab = poly[:-1], np.diff(poly, axis=0)
-    denom = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-12)
-    t = np.clip(np.einsum("kij,ij->ki", pts[:, None, :] - a[None], ab) / denom, 0.0, 1.0)
-    closest = a[None] + t[..., None] * ab[None]
-    return closest, np.linalg.norm(pts[:, None, :] - closest, axis=2)
+    ax, ay = poly[:-1, 0], poly[:-1, 1]
+    bx, by = poly[1:, 0] - ax, poly[1:, 1] - ay
+    denom = np.maximum(bx * bx + by * by, 1e-12)
+    px, py = pts[:, 0:1], pts[:, 1:2]
+    t = np.minimum(np.maximum(((px - ax) * bx + (py - ay) * by) / denom, 0.0), 1.0)
+    cx, cy = ax + t * bx, ay + t * by
+    return np.stack([cx, cy], axis=-1), np.hypot(px - cx, py - cy)
 
 
 def point_to_polyline(points, poly) -> np.ndarray:

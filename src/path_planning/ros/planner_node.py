@@ -57,6 +57,7 @@ NODE_KEYS = ("robot", "frame_id", "robots", "priority", "obstacles", "visualize_
              "map_source", "map_topic", "allow_unknown", "replan_slack", "bounds", "colour", "watchdog",
              "obstacle_layer")
 
+_LATEST = rospy.Time(0)
 TF_STALE = 3.0   # s of sim time: an older transform is stale (its publisher stopped; at rtf 0 the sim
                  # runs 20x real time, so a loaded planner can lag 1 s of sim time)
 
@@ -210,11 +211,11 @@ class PlannerNode:
     def pose_of(self, robot: str, frame: str = "base_footprint", stamp=None) -> Optional[np.ndarray]:
         """The pose of ``robot``'s ``frame`` in the map at ``stamp`` (default: the latest, None when
         older than TF_STALE), None when missing."""
-        try:
-            t = self.tf_buffer.lookup_transform(self.frame, f"{robot}/{frame}", stamp or rospy.Time(0))
+        try:   # the core lookup: Buffer.lookup_transform adds only a can_transform without timeout
+            t = self.tf_buffer.lookup_transform_core(self.frame, f"{robot}/{frame}", stamp or _LATEST)
         except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
             return None
-        if stamp is None and (rospy.Time.now() - t.header.stamp).to_sec() > TF_STALE:
+        if stamp is None and rospy.get_time() - t.header.stamp.to_sec() > TF_STALE:
             return None
         return np.array(pose2d_of(t))
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import contextlib
 import math
+import operator
 import os
 import sys
 from dataclasses import dataclass
@@ -37,6 +38,7 @@ from path_planning.world import World, load_world
 _URDF_FLAGS = pb.URDF_MERGE_FIXED_LINKS | pb.URDF_USE_INERTIA_FROM_FILE | pb.URDF_USE_IMPLICIT_CYLINDER
 SPAWN_TOLERANCE = 1e-3  # m of penetration tolerated at spawn (numerical contact slop)
 _NO_CONTACTS: FrozenSet["Contact"] = frozenset()
+_FIRST, _THIRD = operator.itemgetter(0), operator.itemgetter(2)   # a ray result's body and hit fraction
 
 
 @dataclass(frozen=True)
@@ -528,8 +530,8 @@ class Simulator:
                 results.extend(pb.rayTestBatch(starts[k:k + limit], ends[k:k + limit], numThreads=1,
                                                physicsClientId=c))
         count = len(results)
-        hit = np.fromiter((res[0] >= 0 for res in results), dtype=bool, count=count)
-        frac = np.fromiter((res[2] for res in results), dtype=float, count=count)
+        hit = np.fromiter(map(_FIRST, results), dtype=int, count=count) >= 0   # the body hit, -1: none
+        frac = np.fromiter(map(_THIRD, results), dtype=float, count=count)
         shape = (n_robots, self.lidar.beams)
         return list(self.lidar.ranges(hit.reshape(shape), frac.reshape(shape), self._rng_lidar))
 
