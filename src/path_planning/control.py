@@ -88,7 +88,7 @@ class Polyline:
         p = self.points
         if len(p) == 1:
             return p[0].copy(), np.zeros(2)
-        i = int(np.clip(np.searchsorted(self.cum, s, side="right") - 1, 0, len(p) - 2))
+        i = min(max(int(np.searchsorted(self.cum, s, side="right")) - 1, 0), len(p) - 2)
         d = p[i + 1] - p[i]
         t = d / np.linalg.norm(d)
         return p[i] + t * (s - self.cum[i]), t
@@ -132,7 +132,7 @@ class PathFollower:
         P = np.array([x + p.offset_l * c, y + p.offset_l * s_])
         carrot, tangent = self.path.at(self.s + p.offset_l)
         lag = float(np.linalg.norm(carrot - P))
-        speed = p.v_ref * float(np.clip(speed_scale, 0.0, 1.0))
+        speed = p.v_ref * min(max(float(speed_scale), 0.0), 1.0)
         vel = np.zeros(2)
         if speed > 0.0 and not at_end and lag < p.waypoint_tolerance:
             self.s = min(self.s + speed * dt, self.path.length)

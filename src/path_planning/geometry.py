@@ -39,10 +39,10 @@ def inverse(a: Sequence[float]) -> Pose:
     return (-c * a[0] - s * a[1], s * a[0] - c * a[1], wrap_angle(-a[2]))
 
 
-def closest_on_polyline(points, poly) -> Tuple[np.ndarray, np.ndarray]:
-    """For each of ``points`` (N, 2): the closest point of every segment of the polyline ``poly``
-    (K ≥ 2 points), shape (N, K-1, 2), and its distance, shape (N, K-1). Coordinates apart, with no
-    np.clip, einsum or norm: each control step calls this for every peer, on a few points."""
+def _on_segments(points, poly):
+    """x, y of the closest point of every segment of ``poly`` to each of ``points``, and its distance,
+    each (N, K-1). Coordinates apart, with no np.clip, einsum, norm or stack: each control step calls
+    this for every peer, on a few points, where numpy's per-call cost is all there is."""
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
     poly = np.asarray(poly, dtype=float).reshape(-1, 2)
     ax, ay = poly[:-1, 0], poly[:-1, 1]
@@ -51,7 +51,14 @@ def closest_on_polyline(points, poly) -> Tuple[np.ndarray, np.ndarray]:
     px, py = pts[:, 0:1], pts[:, 1:2]
     t = np.minimum(np.maximum(((px - ax) * bx + (py - ay) * by) / denom, 0.0), 1.0)
     cx, cy = ax + t * bx, ay + t * by
-    return np.stack([cx, cy], axis=-1), np.hypot(px - cx, py - cy)
+    return cx, cy, np.hypot(px - cx, py - cy)
+
+
+def closest_on_polyline(points, poly) -> Tuple[np.ndarray, np.ndarray]:
+    """For each of ``points`` (N, 2): the closest point of every segment of the polyline ``poly``
+    (K ≥ 2 points), shape (N, K-1, 2), and its distance, shape (N, K-1)."""
+    cx, cy, dist = _on_segments(points, poly)
+    return np.stack([cx, cy], axis=-1), dist
 
 
 def point_to_polyline(points, poly) -> np.ndarray:
@@ -60,4 +67,4 @@ def point_to_polyline(points, poly) -> np.ndarray:
     poly = np.asarray(poly, dtype=float).reshape(-1, 2)
     if len(poly) == 1:
         return np.linalg.norm(pts - poly[0], axis=1)
-    return np.min(closest_on_polyline(pts, poly)[1], axis=1)
+    return _on_segments(pts, poly)[2].min(axis=1)
