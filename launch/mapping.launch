@@ -4,16 +4,14 @@
        move_base on the growing map (unknown cells allowed), and the frontier explorer sending them
        MoveBase goals until no frontier is left; then the map is saved (map_saver format) and the
        launch ends. explore:=routes drives mundo.world's fixed waypoint routes instead (the earlier
-       explorer, until the map stops growing). Watch it with rviz:=true (/map and both robots). -->
+       explorer, until the map stops growing). Watch it with rviz:=true (/map and the robots).
+       The robots are the fleet's (fleet:=FILE, any number): the simulator and the planners come
+       from its generated launch file, as in bringup.launch. -->
   <arg name="world" default="$(find path_planning)/worlds/mundo.world" doc="Gazebo SDF world to map"/>
   <arg name="explore" default="frontiers" doc="frontiers (any world) | routes (mundo.world's waypoint routes)"/>
-  <arg name="robots" default="[r1, r2]" doc="the robots that explore and map: [r1, r2] or [r1] (r2 is then parked at r2_x, r2_y)"/>
-  <arg name="r1_x" default="0.0" doc="r1 spawn x, m"/>
-  <arg name="r1_y" default="0.0" doc="r1 spawn y, m"/>
-  <arg name="r1_yaw" default="0.0" doc="r1 spawn heading, rad"/>
-  <arg name="r2_x" default="2.11" doc="r2 spawn x, m"/>
-  <arg name="r2_y" default="2.44" doc="r2 spawn y, m"/>
-  <arg name="r2_yaw" default="0.0" doc="r2 spawn heading, rad"/>
+  <arg name="fleet" default="$(find path_planning)/params/fleet_mapping.yaml" doc="the fleet file: the robots and their spawns (default: the thesis's two, where its launch spawns them)"/>
+  <arg name="args" default="" doc="per-robot overrides for an include: args:=&quot;x_r1:=1.0 y_r1:=2.0&quot;; on the command line as they are (x_r2:=30 parks r2 out of the way)"/>
+  <arg name="robots" default="" doc="the robots that explore and map, e.g. [r1] (the others stay parked); empty: all of the fleet's"/>
   <arg name="map_file" default="$(find path_planning)/maps/mapa"
        doc="where the explorer saves the map at the end (mapname: writes MAPNAME.pgm + MAPNAME.yaml); empty: do not save"/>
   <arg name="ground_truth" default="false" doc="map at the simulator's true poses (tf map -> scan), no correction: mapping with known poses"/>
@@ -37,23 +35,14 @@
   <arg name="rviz" default="false" doc="start rviz showing /map"/>
   <arg name="frontiers" value="$(eval explore == 'frontiers')"/>
 
-  <include file="$(find path_planning)/launch/sim.launch">
-    <arg name="world" value="$(arg world)"/>
-    <arg name="rtf" value="$(arg rtf)"/>
-    <arg name="seed" value="$(arg seed)"/>
-    <arg name="odom_noise" value="$(arg odom_noise)"/>
-    <arg name="serve_map" value="false"/>
-    <arg name="map_tf" value="$(eval not publish_tf)"/>
-    <arg name="r1_x" value="$(arg r1_x)"/>
-    <arg name="r1_y" value="$(arg r1_y)"/>
-    <arg name="r1_yaw" value="$(arg r1_yaw)"/>
-    <arg name="r2_x" value="$(arg r2_x)"/>
-    <arg name="r2_y" value="$(arg r2_y)"/>
-    <arg name="r2_yaw" value="$(arg r2_yaw)"/>
-  </include>
+  <param name="/use_sim_time" value="true"/>
+  <arg name="map_tf" value="$(eval not publish_tf)"/>
+  <arg name="planners" value="$(eval 'none' if not frontiers else robots.strip('[]').replace(',', ' '))"/>
+  <node pkg="path_planning" type="fleet" name="fleet" output="screen" required="true"
+        args="$(arg fleet) --launch $(find path_planning)/launch/mapping.launch world:='$(arg world)' rtf:=$(arg rtf) seed_sim:=$(arg seed) odom_noise:=$(arg odom_noise) serve_map:=false map_tf:=$(arg map_tf) planners:='$(arg planners)' goals:=false algorithm:=$(arg algorithm) obstacles:=none map_source:=map allow_unknown:=true run_id:=mapping $(arg args)"/>
 
   <node pkg="path_planning" type="mapper" name="mapper" output="screen">
-    <rosparam param="robots" subst_value="true">$(arg robots)</rosparam>
+    <rosparam if="$(eval robots != '')" param="robots" subst_value="true">$(arg robots)</rosparam>
     <param name="correct" value="$(arg correct)"/>
     <param name="publish_tf" value="$(arg publish_tf)"/>
     <param name="pose_frame" value="$(eval 'map' if ground_truth else 'odom')"/>
@@ -62,25 +51,8 @@
   </node>
 
   <group if="$(arg frontiers)">
-    <include file="$(find path_planning)/launch/includes/planner.launch.xml">
-      <arg name="robot" value="r1"/>
-      <arg name="algorithm" value="$(arg algorithm)"/>
-      <arg name="obstacles" value="none"/>
-      <arg name="map_source" value="map"/>
-      <arg name="allow_unknown" value="true"/>
-      <arg name="run_id" value="mapping"/>
-    </include>
-    <include if="$(eval 'r2' in robots)" file="$(find path_planning)/launch/includes/planner.launch.xml">
-      <arg name="robot" value="r2"/>
-      <arg name="algorithm" value="$(arg algorithm)"/>
-      <arg name="obstacles" value="none"/>
-      <arg name="seed" value="2"/>
-      <arg name="map_source" value="map"/>
-      <arg name="allow_unknown" value="true"/>
-      <arg name="run_id" value="mapping"/>
-    </include>
     <node pkg="path_planning" type="frontier_explorer" name="explorer" output="screen" required="true">
-      <rosparam param="robots" subst_value="true">$(arg robots)</rosparam>
+      <rosparam if="$(eval robots != '')" param="robots" subst_value="true">$(arg robots)</rosparam>
       <rosparam param="region" subst_value="true">$(arg region)</rosparam>
       <param name="map_file" value="$(arg map_file)"/>
       <param name="max_time" value="$(arg max_time)"/>
@@ -92,7 +64,7 @@
   </group>
 
   <node unless="$(arg frontiers)" pkg="path_planning" type="explorer" name="explorer" output="screen" required="true">
-    <rosparam param="robots" subst_value="true">$(arg robots)</rosparam>
+    <rosparam if="$(eval robots != '')" param="robots" subst_value="true">$(arg robots)</rosparam>
     <param name="map_file" value="$(arg map_file)"/>
     <param name="growth_window" value="$(arg growth_window)"/>
     <param name="min_growth" value="$(arg min_growth)"/>

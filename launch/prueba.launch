@@ -1,6 +1,8 @@
 <launch>
   <!-- One run of a thesis test (menuTesis.sh starts it): bringup + a monitor that writes both
-       robots' results to $(arg output) and then ends the run; optionally a bag of everything shown. -->
+       robots' results to $(arg output) and then ends the run; optionally a bag of everything shown.
+       The thesis's menu: its two robots r1 and r2 (params/fleet.yaml) and its per-robot args, which
+       this file hands to bringup.launch's fleet as <key>_<robot> overrides. -->
   <arg name="output" doc="JSON file the monitor writes (results/RUN.json)"/>
   <arg name="prueba" default="1" doc="1 | 2 | 3 (recorded in the output)"/>
   <arg name="record" default="false" doc="record a bag next to the output (markers, paths, map, tf, odom, scan, results)"/>
@@ -30,35 +32,21 @@
   <arg name="goal_r1" doc="r1 goal 'X Y'"/>
   <arg name="goal_r2" doc="r2 goal 'X Y'"/>
 
-  <include file="$(find path_planning)/launch/bringup.launch" pass_all_args="false">
+  <include file="$(find path_planning)/launch/bringup.launch">
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="sim" value="$(arg sim)"/>
     <arg name="rtf" value="$(arg rtf)"/>
     <arg name="algorithm" value="$(arg algorithm)"/>
-    <arg name="obstacles_r1" value="$(arg obstacles_r1)"/>
-    <arg name="obstacles_r2" value="$(arg obstacles_r2)"/>
     <arg name="seed" value="$(arg seed)"/>
-    <arg name="sigma_r1" value="$(arg sigma_r1)"/>
-    <arg name="sigma_r2" value="$(arg sigma_r2)"/>
-    <arg name="iterations_r1" value="$(arg iterations_r1)"/>
-    <arg name="iterations_r2" value="$(arg iterations_r2)"/>
-    <arg name="early_stop_r1" value="$(arg early_stop_r1)"/>
-    <arg name="early_stop_r2" value="$(arg early_stop_r2)"/>
     <arg name="retries" value="$(arg retries)"/>
     <arg name="run_id" value="$(arg run_id)"/>
     <arg name="results_dir" value="$(arg results_dir)"/>
-    <arg name="r1_x" value="$(arg r1_x)"/>
-    <arg name="r1_y" value="$(arg r1_y)"/>
-    <arg name="r2_x" value="$(arg r2_x)"/>
-    <arg name="r2_y" value="$(arg r2_y)"/>
-    <arg name="goal_r1" value="$(arg goal_r1)"/>
-    <arg name="goal_r2" value="$(arg goal_r2)"/>
+    <arg name="args" value="x_r1:=$(arg r1_x) y_r1:=$(arg r1_y) x_r2:=$(arg r2_x) y_r2:=$(arg r2_y) goal_r1:='$(arg goal_r1)' goal_r2:='$(arg goal_r2)' obstacles_r1:='$(arg obstacles_r1)' obstacles_r2:='$(arg obstacles_r2)' sigma_r1:=$(arg sigma_r1) sigma_r2:=$(arg sigma_r2) iterations_r1:=$(arg iterations_r1) iterations_r2:=$(arg iterations_r2) early_stop_r1:=$(arg early_stop_r1) early_stop_r2:=$(arg early_stop_r2)"/>
   </include>
 
   <node pkg="path_planning" type="run_monitor" name="monitor" required="$(arg end_with_monitor)" output="screen">
     <param name="output" value="$(arg output)"/>
     <param name="sim_timeout" value="$(arg sim_timeout)"/>
-    <rosparam param="robots">[r1, r2]</rosparam>
     <rosparam subst_value="true">
       meta: {prueba: $(arg prueba), algorithm: $(arg algorithm), obstacles_r1: "$(arg obstacles_r1)",
              obstacles_r2: "$(arg obstacles_r2)", seed: $(arg seed), run_id: "$(arg run_id)"}

@@ -8,7 +8,8 @@
                          (map -> ROBOT/odom), and the planner plans on that growing map.
        The robot is then driven through /ROBOT/move_base (action), /ROBOT/move_base/make_plan and
        /ROBOT/move_base_simple/goal. See README "On a real TurtleBot3". -->
-  <arg name="robot" default="r1" doc="the robot's name: its namespace and tf prefix"/>
+  <arg name="robot" doc="the robot's name: its namespace and tf prefix"/>
+  <arg name="robots" default="" doc="every robot's name by priority when several run, '[r1, r2]' (its peers); empty: /fleet/robots, else this one alone"/>
   <arg name="map" default="" doc="map_server YAML of the robot's surroundings; empty: map and localize with the package's mapper"/>
   <arg name="algorithm" default="rrt" doc="rrt | prm"/>
   <arg name="obstacles" default="none" doc="virtual obstacles (params/obstacles.yaml) on top of the map"/>
@@ -26,5 +27,6 @@
     <arg name="map_source" value="$(eval 'both' if obstacles != 'none' else 'map')"/>
     <arg name="allow_unknown" value="$(eval map == '')"/>
     <arg name="run_id" value="real-$(arg robot)"/>
+    <arg name="robots" value="$(arg robots)"/>
   </include>
 </launch>

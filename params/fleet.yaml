@@ -1,6 +1,6 @@
 # The fleet: one entry per robot. `rosrun path_planning fleet params/fleet.yaml` (or
-# `roslaunch path_planning fleet.launch fleet:=FILE`) generates the per-robot launch file and rviz
-# config from it and runs them. This default is the thesis's two robots with Prueba 1's queries.
+# `roslaunch path_planning bringup.launch fleet:=FILE`) generates the per-robot launch file and rviz
+# config from it and runs them. The default of bringup.launch: the thesis's two robots with Prueba 1's queries.
 #
 # Fleet keys: world (SDF; default worlds/mundo.world), map (map_server YAML; default maps/mapa.yaml),
 # obstacles (virtual obstacle set of params/obstacles.yaml), defaults (robot keys for every robot),

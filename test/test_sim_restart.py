@@ -24,7 +24,7 @@ from rosgraph_msgs.msg import Log
 from std_msgs.msg import String
 
 SIM = ["roslaunch", "path_planning", "sim.launch", "rtf:=0", "serve_map:=false",
-       "r1_x:=3.0", "r1_y:=-2.0", "r2_x:=2.0", "r2_y:=3.0"]
+       "x_r1:=3.0", "y_r1:=-2.0", "x_r2:=2.0", "y_r2:=3.0"]
 
 
 def pid_of(node):

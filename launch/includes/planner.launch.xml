@@ -1,5 +1,6 @@
 <launch>
-  <!-- One robot's planner node, in the robot's namespace. Included once per robot by bringup.launch. -->
+  <!-- One robot's planner node, in the robot's namespace, by launch args (real_robot.launch; a
+       simulated fleet's planners come from its generated launch file, bringup.launch). -->
   <arg name="robot" doc="robot namespace, e.g. r1"/>
   <arg name="world" default="$(find path_planning)/worlds/mundo.world" doc="Gazebo SDF world planned in"/>
   <arg name="bounds" default="" doc="planning bounds 'x_min x_max y_min y_max', m; empty: the world's"/>
@@ -18,6 +19,7 @@
   <arg name="allow_unknown" default="false" doc="plans may cross unknown map cells (exploration)"/>
   <arg name="run_id" default="" doc="label of this run in results/runs.csv"/>
   <arg name="results_dir" default="" doc="where runs.csv goes; empty: the package's results/"/>
+  <arg name="robots" default="" doc="the fleet's robot names by priority, '[r1, r2]'; empty: /fleet/robots, else this robot alone"/>
 
   <group ns="$(arg robot)">
     <node pkg="path_planning" type="planner_node" name="planner" output="screen">
@@ -39,7 +41,7 @@
       <param name="allow_unknown" value="$(arg allow_unknown)"/>
       <param name="run_id" value="$(arg run_id)"/>
       <param name="results_dir" value="$(arg results_dir)"/>
-      <rosparam param="robots">[r1, r2]</rosparam>
+      <rosparam if="$(eval arg('robots') != '')" param="robots" subst_value="true">$(arg robots)</rosparam>
       <rosparam param="controller" command="load" file="$(find path_planning)/params/controller.yaml"/>
     </node>
   </group>

@@ -11,6 +11,8 @@ import subprocess
 import pytest
 import yaml
 
+from path_planning.fleet import command_line_overrides
+
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 
 
@@ -86,7 +88,14 @@ def test_readme_command(cmd, tmp_path):
         r = run(cmd)
         assert os.path.realpath(r.stdout.strip()) == os.path.realpath(ROOT), r.stdout
     elif words[0] == "roslaunch":
-        r = run(env + f"roslaunch --dump-params {' '.join(shlex.quote(w) for w in words[1:])}")
+        words = [w.replace("$PWD", ROOT) for w in words]   # the shell's, in the repo folder
+        quoted = " ".join(shlex.quote(w) for w in words[1:])
+        r = run(env + f"roslaunch --dump-params {quoted}")
+        fleet = run(env + f"roslaunch --args fleet {quoted}")
+        if r.returncode == 0 and fleet.returncode == 0:   # the fleet node runs the generated launch file
+            argv = shlex.split(fleet.stdout.strip().splitlines()[-1])
+            extra = command_line_overrides(argv[argv.index("--launch") + 1], ["roslaunch"] + words[1:])
+            r = run(env + " ".join(shlex.quote(a) for a in argv + extra + ["--dump-params"]))
         if r.returncode == 0 and "goal_r1:=none" in cmd:
             params = yaml.safe_load(r.stdout)
             assert params["/r1/planner/goal"] == "none" and params["/r2/planner/goal"] == "none", params

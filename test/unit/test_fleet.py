@@ -5,7 +5,8 @@ import xml.etree.ElementTree as ET
 import pytest
 import yaml
 
-from path_planning.fleet import FleetError, launch_xml, load_fleet, parse_fleet, rviz_config, write
+from path_planning.fleet import (FleetError, check_overrides, command_line_overrides, launch_xml, load_fleet,
+                                  normalize_overrides, parse_fleet, rviz_config, write)
 from path_planning.world import package_root
 
 ROOT = package_root()
@@ -39,7 +40,7 @@ def test_launch_and_rviz_have_one_of_everything_per_robot(tmp_path):
     assert [g.get("ns") for g in groups] == ["r1", "r2", "r3", "r4"]
     planner = groups[2].find("node")
     params = {p.get("name"): p.get("value") for p in planner.findall("param")}
-    assert params["priority"] == "2" and params["goal"] == "$(arg goal_r3)"
+    assert params["priority"] == "2" and "goal_r3" in params["goal"]
     loaded = {r.get("param"): yaml.safe_load(r.text) for r in planner.findall("rosparam") if r.text}
     assert loaded["planner"]["seed"] == 3 and loaded["planner"]["algorithm"] == "rrt"
     assert yaml.safe_load([r for r in root.iter("rosparam") if r.get("param") == "/fleet/robots"][0].text) == \
@@ -52,3 +53,36 @@ def test_launch_and_rviz_have_one_of_everything_per_robot(tmp_path):
     assert "r4 Path" in names and "r4 planner markers" in names and names.count("Map") == 1
     launch, rviz = write(fleet, str(tmp_path), TEMPLATE)
     assert os.path.isfile(launch) and os.path.isfile(rviz) and rviz in open(launch).read()
+
+
+def test_an_override_the_fleet_does_not_declare_is_an_error_with_a_hint():
+    fleet = load_fleet(os.path.join(ROOT, "test", "fleets", "three.yaml"))
+    check_overrides(fleet, ["goal_r3:=none", "x_r3:=1", "seed:=4", "map_source_r2:=map", "goals:=false"])
+    for bad, hint in (("goal_r4:=1 2", "goal_r3"), ("r3_x:=1", "x_r3"), ("sigam_r1:=0.5", "sigma_r1")):
+        with pytest.raises(FleetError, match=f"unknown launch arg '{bad.split(':=')[0]}'; did you mean '{hint}'"):
+            check_overrides(fleet, [bad])
+
+
+def test_empty_goal_means_none_and_other_empty_overrides_the_default():
+    assert normalize_overrides(["goal_r1:=", "rtf:=", "seed:=3", "goal_r2:=1 2"]) == \
+        ["goal_r1:=none", "seed:=3", "goal_r2:=1 2"]
+
+
+def test_command_line_overrides_are_those_roslaunch_got_for_the_wrapper_and_it_does_not_declare():
+    wrapper = os.path.join(ROOT, "launch", "bringup.launch")
+    argv = ["/usr/bin/python3", "/usr/bin/roslaunch", "-p", "11311", "path_planning", "bringup.launch",
+            "rtf:=0", "goal_r1:=none", "goal_r2:=", "_private:=1"]
+    assert command_line_overrides(wrapper, argv) == ["goal_r1:=none", "goal_r2:="]
+    assert command_line_overrides(wrapper, ["roslaunch", wrapper, "x_r1:=1"]) == ["x_r1:=1"]
+    assert command_line_overrides(wrapper, ["roslaunch", "path_planning", "prueba.launch", "goal_r1:=1 2"]) == []
+    assert command_line_overrides(wrapper, ["/usr/bin/rostest", "path_planning", "x.test", "tb3:=none"]) == []
+
+
+def test_fleet_wide_args_reach_every_planner_and_robot_args_win():
+    fleet = load_fleet(os.path.join(ROOT, "test", "fleets", "three.yaml"))
+    root = ET.fromstring(launch_xml(fleet))
+    r3 = [g for g in root.iter("group") if g.get("ns") == "r3"][0].find("node")
+    params = {p.get("name"): p.get("value") for p in r3.findall("param")}
+    assert params["seed"] == "$(eval str(arg('seed_r3')) or (str(int(arg('seed')) + 2) if str(arg('seed')) else ''))"
+    assert params["obstacles"] == "$(eval str(arg('obstacles_r3')) or str(arg('obstacles')) or 'prueba1')"
+    assert "arg('goals')" in params["goal"]

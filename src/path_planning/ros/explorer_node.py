@@ -20,13 +20,14 @@ from path_planning.errors import MapError, ParamError, PathPlanningError, report
 from path_planning.mapio import save_map
 from path_planning.mapping.exploration import (DEFAULT_ROUTES, GrowthMonitor, WaypointFollower,
                                                parse_routes)
+from path_planning.ros.fleet_peers import fleet_names
 from path_planning.ros.map_msgs import from_msg
 from path_planning.ros.conversions import pose2d_of
 
 
 class ExplorerNode:
     def __init__(self):
-        self.robots = list(rospy.get_param("~robots", ["r1", "r2"]))
+        self.robots = fleet_names()
         raw = rospy.get_param("~routes", None)
         routes = parse_routes(raw, "~routes") if raw else DEFAULT_ROUTES
         missing = [r for r in self.robots if r not in routes]

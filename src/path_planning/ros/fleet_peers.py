@@ -19,6 +19,7 @@ from nav_msgs.msg import Path
 from std_msgs.msg import String
 
 from path_planning.coordination import Peer
+from path_planning.errors import ParamError
 from path_planning.liveness import Liveness
 from path_planning.ros.conversions import path_points
 
@@ -37,6 +38,20 @@ def fleet_robots(robot: str) -> List[str]:
     if robot not in robots:
         robots.append(robot)
     return robots
+
+
+def fleet_names(wait: float = 30.0) -> List[str]:
+    """``~robots``, else ``/fleet/robots`` as soon as the fleet's launch file (started beside this
+    node) has set it; an error after ``wait`` s of wall time (start-up, not a throttle)."""
+    robots = rospy.get_param("~robots", None)
+    deadline = time.monotonic() + wait
+    while robots in (None, "", []) and not rospy.is_shutdown():
+        robots = rospy.get_param("/fleet/robots", None)
+        if robots in (None, "", []):
+            if time.monotonic() > deadline:
+                raise ParamError(f"neither ~robots nor /fleet/robots (the fleet launch's) was set within {wait:g} s")
+            time.sleep(0.2)
+    return [str(r) for r in robots or []]
 
 
 class FleetPeers:

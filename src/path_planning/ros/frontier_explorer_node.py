@@ -35,6 +35,7 @@ from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 from path_planning.errors import ParamError, PathPlanningError, report
 from path_planning.mapping.frontiers import FrontierMap, FrontierParams, assign, frontier_near, open_frontiers
 from path_planning.ros.explorer_node import save_map_file
+from path_planning.ros.fleet_peers import fleet_names
 from path_planning.ros.map_msgs import from_msg
 
 NODE_KEYS = {"robots", "map_topic", "map_file", "planner_frequency", "progress_timeout", "max_time", "frame_id"}
@@ -68,7 +69,7 @@ def read_params():
 class FrontierExplorerNode:
     def __init__(self):
         raw, self.params = read_params()
-        names = list(raw.get("robots", ["r1", "r2"]))
+        names = list(raw["robots"]) if "robots" in raw else fleet_names()
         if not names or not all(isinstance(r, str) and r for r in names):
             raise ParamError(f"~robots must be a non-empty list of robot names, got {names!r}")
         self.frame = str(raw.get("frame_id", "map"))

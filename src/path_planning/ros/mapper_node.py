@@ -26,6 +26,7 @@ from path_planning.errors import ParamError, PathPlanningError, report
 from path_planning.geometry import compose, inverse
 from path_planning.mapping.mapper import MapperConfig, MultiRobotMapper
 from path_planning.ros.conversions import pose2d_of, set_yaw
+from path_planning.ros.fleet_peers import fleet_names
 from path_planning.ros.map_msgs import metadata, to_msg
 
 
@@ -33,7 +34,7 @@ class MapperNode:
     """Messages in, :class:`MultiRobotMapper` calls, messages out."""
 
     def __init__(self):
-        self.robots = list(rospy.get_param("~robots", ["r1", "r2"]))
+        self.robots = fleet_names()
         self.map_frame = rospy.get_param("~map_frame", "map")
         self.publish_tf = bool(rospy.get_param("~publish_tf", True))
         self.interval = float(rospy.get_param("~map_update_interval", 2.0))

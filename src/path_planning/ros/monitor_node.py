@@ -15,13 +15,12 @@ from std_msgs.msg import String
 
 from path_planning.errors import ParamError, PathPlanningError, report
 from path_planning.metrics import RunRecord, write_json
+from path_planning.ros.fleet_peers import fleet_names
 
 
 class MonitorNode:
     def __init__(self):
-        self.robots = list(rospy.get_param("~robots", None) or rospy.get_param("/fleet/robots", None) or [])
-        if not self.robots:
-            raise ParamError("neither ~robots nor /fleet/robots names the robots to wait for")
+        self.robots = fleet_names()
         self.output = rospy.get_param("~output")
         self.meta = dict(rospy.get_param("~meta", {}) or {})
         self.sim_timeout = float(rospy.get_param("~sim_timeout", 600.0))
