@@ -26,6 +26,8 @@ from path_planning.world import World
 SIDING_TRIES = 12   # nearest siding candidates tried before giving up for this step
 SETTLED_SPEED = 0.005   # m/s: below this for SETTLE_TIME the robot is at rest and its goal error final
 SETTLE_TIME = 0.3       # s (sim)
+COUNTED_TICK = 0.5      # s (sim): the most one tick adds to the watchdog's and the deadlock detector's
+                        # clocks; on a loaded host at rtf 0 a tick can span seconds the robot was not steered
 
 
 class State(enum.Enum):
@@ -232,14 +234,15 @@ class Mission:
         if d.waiting_for != self.waiting_for and d.waiting_for is not None:
             out.events.append(Event("blocked", d.reason))
         self.waiting_for = d.waiting_for
-        blocker = self.detector.update(pose, peers.get(d.waiting_for) if d.waiting_for else None, dt)
+        counted = min(dt, COUNTED_TICK)
+        blocker = self.detector.update(pose, peers.get(d.waiting_for) if d.waiting_for else None, counted)
         if blocker is not None:
             self._resolve_deadlock(pose, peers, blocker, d.reason, out)
             return out
         if self.layer.version != self._layer_seen and not self._check_layer(pose, out):
             return out
         rest = remaining_path(self.follower.path.points, pose)
-        verdict = self.watchdog.update(float(np.sum(np.linalg.norm(np.diff(rest, axis=0), axis=1))), dt,
+        verdict = self.watchdog.update(float(np.sum(np.linalg.norm(np.diff(rest, axis=0), axis=1))), counted,
                                        waiting=d.scale == 0.0 or d.waiting_for is not None)
         if verdict != Verdict.OK and not self._recover(pose, verdict, out):
             return out
@@ -360,7 +363,7 @@ class Mission:
                     self.record.replans += 1
                 was_done = self.done
                 self.siding = np.asarray(c, dtype=float)
-                self._drive(r.path, pose)
+                self._drive(r.path, pose, recovery=False)   # giving way is not a failed recovery
                 self.returning = was_done and self.record is not None and self.record.arrived
                 self.waiting_for = None
                 self.log(f"{self.robot}: giving way to {', '.join(to)}: to the siding ({c[0]:.2f}, {c[1]:.2f})")

@@ -11,7 +11,7 @@ from path_planning.mission import Mission, State
 from path_planning.obstacle_layer import ObstacleLayer, ObstacleLayerParams
 from path_planning.params import load_params
 from path_planning.watchdog import ProgressWatchdog, Verdict, WatchdogParams
-from path_planning.world import Box, World, load_world
+from path_planning.world import Box, World, build_world, load_world
 
 WORLDS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "worlds")
 
@@ -27,6 +27,24 @@ def test_watchdog_recovers_then_aborts_without_progress_and_waiting_does_not_cou
     w.start(4.0, recovery=True)
     verdicts = [w.update(4.0, 0.1) for _ in range(22)]
     assert Verdict.ABORT in verdicts and "no progress for 2.0 s" in w.reason and "after 1 replan" in w.reason
+
+
+def test_a_long_tick_counts_for_little_so_a_loaded_host_does_not_abort_a_robot():
+    """At rtf 0 on a loaded host one control tick can span seconds of sim time in which the robot
+    was not steered; the watchdog counts at most COUNTED_TICK of it, so patience is steered time."""
+    from path_planning.mission import COUNTED_TICK
+    world, _ = build_world(obstacles="prueba1")
+    m = Mission("r1", world, load_params().with_overrides(algorithm="visibility"),
+                watchdog=WatchdogParams(patience=10.0, recoveries=0))
+    pose = (3.0, -2.0, 0.0)
+    assert m.plan_to((-2.5, -0.5), pose)
+    ticks = 0
+    while m.state == State.DRIVING and ticks < 100:
+        m.tick(pose, {}, 5.0)     # the robot does not move; each tick is 5 s of sim time
+        ticks += 1
+    assert m.state == State.ABORTED and "no progress" in m.record.reason
+    assert ticks == pytest.approx(10.0 / COUNTED_TICK, abs=2)   # not 2 ticks of 5 s
+    assert m.record.drive_time_s == pytest.approx(5.0 * ticks)   # driving time is all of it
 
 
 def test_watchdog_and_layer_params_are_checked():
@@ -111,6 +129,9 @@ def test_layer_ignores_other_robots_and_keeps_boxes_dropped_by_hand():
 
 
 # -- a mission in the simulator, a wall the planner does not know ---------------------------------------
+PATIENCE = 8.0   # s (sim): the watchdog's
+
+
 def run_in_sim(sim_world, goal=(1.5, 0.0), t_max=120.0):
     pytest.importorskip("pybullet", reason="pybullet is not importable (it comes with the venv: make setup)")
     from path_planning.sim import RobotSpec, SimParams, resolve_paths
@@ -118,8 +139,12 @@ def run_in_sim(sim_world, goal=(1.5, 0.0), t_max=120.0):
 
     world = load_world(os.path.join(WORLDS, "one_wall.world"), bounds=(-4.0, 4.0, -4.0, 4.0))  # no unknown wall
     params = load_params().with_overrides(algorithm="rrt", seed=3, iterations=3000)
-    log = []
-    m = Mission("r1", world, params, watchdog=WatchdogParams(patience=8.0), log=log.append)
+    log, when, clock = [], [], [0.0]     # the log lines and their sim times
+
+    def note(line):
+        log.append(line)
+        when.append(clock[0])
+    m = Mission("r1", world, params, watchdog=WatchdogParams(patience=PATIENCE), log=note)
     sp = resolve_paths(SimParams(world=os.path.join(WORLDS, sim_world), robots=(RobotSpec("r1", -1.0, 0.0, 0.0),),
                                  rtf=0.0))
     with Simulator(sp) as sim:
@@ -136,12 +161,13 @@ def run_in_sim(sim_world, goal=(1.5, 0.0), t_max=120.0):
             u, w = m.tick((g.x, g.y, g.yaw), {}, dt).command
             state = sim.run(dt, {"r1": (u, w)}) if steps > 1 else sim.step({"r1": (u, w)})
             t += dt
+            clock[0] = t
         contacts = state.robot("r1").contact_count
-    return m, log, contacts, t
+    return m, log, contacts, t, when
 
 
 def test_unknown_wall_is_seen_by_the_laser_and_driven_round_without_contact():
-    m, log, contacts, _ = run_in_sim("one_wall_unknown_wall.world")
+    m, log, contacts, _, _ = run_in_sim("one_wall_unknown_wall.world")
     assert m.state == State.ARRIVED, (m.record.reason, log)
     assert contacts == 0
     assert m.record.replans >= 1 and any("not in the world file" in s for s in log)
@@ -151,7 +177,11 @@ def test_unknown_wall_is_seen_by_the_laser_and_driven_round_without_contact():
 def test_no_way_round_unknown_walls_aborts_with_a_reason():
     """The goal is in a room closed by walls the planner does not know: the robot looks for a way in
     (it cannot know there is none before its laser has seen the walls), then gives up with a reason."""
-    m, log, contacts, t = run_in_sim("one_wall_closed.world", t_max=200.0)
+    m, log, contacts, t, when = run_in_sim("one_wall_closed.world", t_max=200.0)
     assert m.state == State.ABORTED and m.record.status == "ABORTED", (t, log)
     assert "no way round" in m.record.reason or "no progress" in m.record.reason, m.record.reason
     assert contacts == 0
+    # it drives round the walls' seen ends (about 22 s here) and gives up at most a patience after
+    # its laser last showed it something new
+    last_seen = max(w for line, w in zip(log, when) if "not in the world file" in line)
+    assert t - last_seen <= PATIENCE, (last_seen, t, log)
