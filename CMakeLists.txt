@@ -1,12 +1,16 @@
 cmake_minimum_required(VERSION 3.0.2)
 project(path_planning)
 
-find_package(catkin REQUIRED)
+find_package(catkin REQUIRED COMPONENTS message_generation)
 
 # The Python core and ROS layer live in src/path_planning (setup.py).
 catkin_python_setup()
 
-catkin_package()
+# The simulator's ~add_box service (primitive fields only: no message dependencies).
+add_service_files(FILES AddBox.srv)
+generate_messages()
+
+catkin_package(CATKIN_DEPENDS message_runtime)
 
 # Nodes run by /usr/bin/python3 see pybullet from the package's venv (see the hook).
 catkin_add_env_hooks(50.${PROJECT_NAME}_venv SHELLS sh DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/env-hooks)

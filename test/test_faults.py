@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """rostest, issue 13's faults under the real nodes (param ``~scenario``):
 
-* ``box``: a box dropped from rviz's "Publish Point" (/clicked_point) across r1's path mid-drive:
-  the simulator places it, r1's obstacle layer takes it, r1 replans and arrives with 0 contacts;
+* ``box``: a box dropped through the simulator's ~add_box (which announces it on /clicked_point, as
+  rviz's "Publish Point" does) across r1's path mid-drive: the simulator places it, r1's obstacle
+  layer takes it, r1 replans and arrives with 0 contacts;
 * ``killed_planner``: r1's planner killed mid-run: r2 arrives, and logs that r1 went silent;
 * ``unknown_wall``: the simulator's world has a wall across r1's path that the planners' lacks:
   r1's laser sees it, r1 replans and arrives, with at most the first touch;
@@ -19,10 +20,11 @@ import numpy as np
 import rosnode
 import rospy
 import rostest
-from geometry_msgs.msg import PointStamped
 from nav_msgs.msg import Odometry, Path
 from rosgraph_msgs.msg import Log
 from std_msgs.msg import String
+
+from path_planning.srv import AddBox
 
 
 class FaultsTest(unittest.TestCase):
@@ -34,7 +36,6 @@ class FaultsTest(unittest.TestCase):
             rospy.Subscriber(f"/{r}/ground_truth", Odometry, self._on_truth, callback_args=r)
             rospy.Subscriber(f"/{r}/plan", Path, self._on_plan, callback_args=r)
         rospy.Subscriber("/rosout", Log, lambda m: self.logs.append(m.msg))
-        self.clicked = rospy.Publisher("/clicked_point", PointStamped, queue_size=1, latch=True)
 
     def _on_truth(self, msg, r):
         self.truth[r] = np.array([msg.pose.pose.position.x, msg.pose.pose.position.y])
@@ -67,12 +68,9 @@ class FaultsTest(unittest.TestCase):
             s0 = cum[int(np.argmin(np.linalg.norm(path - here, axis=1)))]
             s = s0 + 1.5                               # 1.5 m ahead along the path
             point = [np.interp(s, cum, path[:, 0]), np.interp(s, cum, path[:, 1])]
-            msg = PointStamped()
-            msg.header.frame_id = "map"
-            msg.point.x, msg.point.y = point
-            self.wait(lambda: self.clicked.get_num_connections() >= 3, 30, "the sim and both planners on /clicked_point")
-            self.clicked.publish(msg)
-            self.wait(lambda: any("dropped at" in m and m.startswith("sim:") for m in self.logs), 30, "the sim's box")
+            rospy.wait_for_service("/sim/add_box", timeout=30)
+            placed = rospy.ServiceProxy("/sim/add_box", AddBox)(*point)
+            self.assertTrue(placed.success, placed.message)
             self.wait(lambda: self.final("r1") is not None, 200, "r1's result")
             res = self.final("r1")
             self.assertTrue(res["arrived"], res)

@@ -1,15 +1,19 @@
 #!/usr/bin/python3
 """rostest: /r1/scan reads the wall face 1.0 m ahead (plus the scanner's 0.032 m offset) in its
 forward beam and inf where nothing is in range; r2 driven into the wall stops at it and the contact
-shows on /sim/contacts with its running count."""
+shows on /sim/contacts with its running count; boxes dropped on /clicked_point and through ~add_box
+show in the scan, and ~add_box refuses a box on a robot or at NaN, saying why."""
 import math
 import unittest
 
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PointStamped
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import LaserScan
+
+from path_planning.srv import AddBox
 
 from sim_test_utils import Driver, Latest, sim_sleep, wait_for_clock, xy_yaw
 
@@ -23,6 +27,32 @@ class SimSensorsTest(unittest.TestCase):
         wait_for_clock()
         cls.contacts = Latest("/sim/contacts", DiagnosticArray)
         cls.contacts.wait()
+
+    def test_boxes(self):
+        """r1 at (1, -1) facing +x: a box 0.6 m to its right from /clicked_point, one 0.6 m to its
+        left from ~add_box; each face is 0.45 m from the scanner, in beams 270 and 90."""
+        scan = rospy.wait_for_message("/r1/scan", LaserScan, timeout=30)
+        self.assertTrue(math.isinf(scan.ranges[90]) and math.isinf(scan.ranges[270]), "a box before any was dropped")
+        clicked = rospy.Publisher("/clicked_point", PointStamped, queue_size=1, latch=True)
+        msg = PointStamped()
+        msg.header.frame_id = "map"
+        msg.point.x, msg.point.y = 1.0, -1.6
+        clicked.publish(msg)
+        rospy.wait_for_service("/sim/add_box", timeout=30)
+        add_box = rospy.ServiceProxy("/sim/add_box", AddBox)
+        res = add_box(1.0, -0.4)
+        self.assertTrue(res.success and res.name.startswith("box_"), res)
+        refused = add_box(1.5, 1.0)
+        self.assertFalse(refused.success)
+        self.assertIn("r2", refused.message)
+        self.assertFalse(add_box(float("nan"), 0.0).success)
+        end = rospy.get_time() + 5.0
+        while rospy.get_time() < end:
+            scan = rospy.wait_for_message("/r1/scan", LaserScan, timeout=30)
+            if math.isfinite(scan.ranges[90]) and math.isfinite(scan.ranges[270]):
+                break
+        self.assertAlmostEqual(scan.ranges[90], 0.45, delta=0.03)
+        self.assertAlmostEqual(scan.ranges[270], 0.45, delta=0.03)
 
     def test_scan(self):
         scan = rospy.wait_for_message("/r1/scan", LaserScan, timeout=30)

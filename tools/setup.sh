@@ -63,7 +63,7 @@ PY
 # The repo is configured directly with cmake, as catkin_make_isolated does for each package: the
 # devel space then names the repo itself as the package's source (rospack find prints the repo), and
 # the build tree lives in build/, which rosrun skips when it looks for executables.
-build_hash=$(cat "$ROOT/package.xml" "$ROOT/CMakeLists.txt" "$ROOT/setup.py" "$ROOT"/env-hooks/* | sha1sum | cut -d' ' -f1)
+build_hash=$(cat "$ROOT/package.xml" "$ROOT/CMakeLists.txt" "$ROOT/setup.py" "$ROOT"/env-hooks/* "$ROOT"/srv/* | sha1sum | cut -d' ' -f1)
 if [ ! -f "$BUILD/devel/setup.bash" ] || [ "$(cat "$BUILD/.build.sha1" 2>/dev/null)" != "$build_hash" ]; then
   log "building the package (cmake + make) in $BUILD"
   mkdir -p "$BUILD"

@@ -10,8 +10,9 @@ always the true pose (identity while odometry is exact, since odometry starts at
 Subscribes ``/rX/cmd_vel`` (saturated to the Burger's limits; the robot stops after ``cmd_timeout``
 without one) and ``/rX/initialpose`` (rviz's 2D Pose Estimate teleports the robot). Service
 ``~reset`` (std_srvs/Empty) puts every robot back at its spawn pose. ``/clicked_point``
-(geometry_msgs/PointStamped, rviz's "Publish Point", or ``rostopic pub`` from tests and the menu) drops
-a box there, as the planners' obstacle layers do. Contacts: ``~contacts``
+(geometry_msgs/PointStamped, rviz's "Publish Point") drops a box there, as the planners' obstacle
+layers do; service ``~add_box`` (path_planning/AddBox, for tests, scripts and the menu) drops one and
+answers with its name or why not, then publishes the point on ``/clicked_point`` for the planners. Contacts: ``~contacts``
 (diagnostic_msgs/DiagnosticArray, latched, one status per robot with its running count).
 """
 from __future__ import annotations
@@ -34,6 +35,7 @@ from tf2_msgs.msg import TFMessage
 
 from path_planning.errors import PathPlanningError, SimError, report
 from path_planning.obstacle_layer import CLICKED_BOX_SIZE
+from path_planning.srv import AddBox, AddBoxResponse
 from path_planning.ros.conversions import set_yaw, yaw_of
 from path_planning.sim.params import SimParams, resolve_paths, robots_to_list
 from path_planning.sim.robot import LEFT_JOINT, RIGHT_JOINT, Pose2D
@@ -137,7 +139,9 @@ class SimNode:
             rospy.Subscriber(f"/{n}/initialpose", PoseWithCovarianceStamped, self._on_initialpose,
                              callback_args=n, queue_size=1)
         rospy.Subscriber("/clicked_point", PointStamped, self._on_clicked, queue_size=10)
+        self.clicked_pub = rospy.Publisher("/clicked_point", PointStamped, queue_size=10)
         self.reset_srv = rospy.Service("~reset", Empty, self._on_reset)
+        self.add_box_srv = rospy.Service("~add_box", AddBox, self._on_add_box)
         self._clock = Clock()
         self.steps = 0
         self._publish_contacts(None, 0.0)
@@ -163,11 +167,27 @@ class SimNode:
         self._requests.append(("teleport", name, Pose2D(p.position.x, p.position.y, yaw_of(p.orientation)), None))
 
     def _on_clicked(self, msg: PointStamped) -> None:
+        if msg._connection_header.get("callerid") == rospy.get_name():
+            return   # ~add_box's announcement of a box already placed
         frame = msg.header.frame_id.lstrip("/")
         if frame not in ("", self.params.map_frame):
             rospy.logwarn("sim: clicked point in frame '%s' ignored: give it in '%s'", frame, self.params.map_frame)
             return
         self._requests.append(("box", None, (msg.point.x, msg.point.y), None))
+
+    def _on_add_box(self, req):
+        done, out = threading.Event(), {}
+        self._requests.append(("box", None, (req.x, req.y), (done, out)))
+        if not done.wait(10.0):
+            return AddBoxResponse(False, "", "the simulator did not step within 10 s (wall)")
+        if "error" in out:
+            return AddBoxResponse(False, "", out["error"])
+        msg = PointStamped()
+        msg.header.frame_id = self.params.map_frame
+        msg.header.stamp = rospy.Time.now()
+        msg.point.x, msg.point.y = req.x, req.y
+        self.clicked_pub.publish(msg)
+        return AddBoxResponse(True, out["name"], "")
 
     def _on_reset(self, _req):
         done = threading.Event()
@@ -190,12 +210,16 @@ class SimNode:
                 except SimError as exc:
                     rospy.logwarn("%s: teleport refused: %s", name, exc)
             elif kind == "box":
+                reply = {} if done is None else done[1]
                 try:
-                    box = self.sim.add_box(pose[0], pose[1], CLICKED_BOX_SIZE)
-                    rospy.loginfo("sim: %s dropped at (%.2f, %.2f), %.2f m square", box, pose[0], pose[1],
-                                  CLICKED_BOX_SIZE)
+                    reply["name"] = self.sim.add_box(pose[0], pose[1], CLICKED_BOX_SIZE)
+                    rospy.loginfo("sim: %s dropped at (%.2f, %.2f), %.2f m square", reply["name"], pose[0],
+                                  pose[1], CLICKED_BOX_SIZE)
                 except SimError as exc:
+                    reply["error"] = str(exc)
                     rospy.logwarn("sim: %s", exc)
+                if done is not None:
+                    done[0].set()
             elif kind == "reset":
                 self.sim.reset()
                 with self._lock:
