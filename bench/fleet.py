@@ -24,7 +24,6 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "src"))
 
 from path_planning.control import unicycle_step  # noqa: E402
-from path_planning.coordination import Peer  # noqa: E402
 from path_planning.mission import Mission, State  # noqa: E402
 from path_planning.params import PlannerParams  # noqa: E402
 from path_planning.planners import make_checker, plan  # noqa: E402
@@ -72,8 +71,7 @@ def run(world, n: int, seed: int, algorithm: str, t_max: float):
     contacts, deadlocks, gave_way, t = 0, 0, 0, 0.0
     touching = set()
     while t < t_max and any(m.state == State.DRIVING for m in missions.values()):
-        peers = {r: Peer(r, m.coordinator.priority, poses[r], m.remaining(poses[r]), parked=m.state != State.DRIVING,
-                         returning=m.returning) for r, m in missions.items()}
+        peers = {r: m.peer(poses[r]) for r, m in missions.items()}
         for r in names:
             c0 = time.process_time()
             tick = missions[r].tick(poses[r], peers, DT)

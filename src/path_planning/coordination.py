@@ -17,7 +17,11 @@ Against every peer of higher rank a robot applies, in order:
    higher-ranked one, or any that stands on its own path ahead).
 
 The top-ranked moving robot never waits on a reservation, every robot in its way leaves it, and an
-arrived robot drops below every robot still moving, so every robot arrives in turn. What the rules
+arrived robot drops below every robot still moving, so every robot arrives in turn. A robot that has
+waited or given way for ``starve_after`` s on one goal is *starving* and ranks above every robot that
+is not (among themselves by priority) until it arrives: a high-priority robot that keeps receiving
+new goals cannot hold a lower one back for ever, and as the top starving robot never waits, each
+starving robot arrives in turn. What the rules
 cannot foresee (a siding that cannot be reached, a peer that replans onto a robot) shows as a robot
 that makes no progress while it waits: :class:`DeadlockDetector` names it and the mission resolves it
 (give way to a higher-ranked blocker, replan around a parked one with its corridor blocked).
@@ -44,10 +48,11 @@ class CoordinationParams:
     siding_step: float = 0.15     # m, grid of the siding search
     deadlock_after: float = 6.0   # s of sim time waiting without progress before a deadlock is declared
     progress: float = 0.05        # m, moving this far counts as progress
+    starve_after: float = 45.0    # s of sim time waiting or giving way on one goal before a robot ranks first
 
     def __post_init__(self):
         for name in ("safe_distance", "stop_distance", "lookahead", "resolution", "siding_margin",
-                     "siding_radius", "siding_step", "deadlock_after", "progress"):
+                     "siding_radius", "siding_step", "deadlock_after", "progress", "starve_after"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise ParamError(f"coordination param {name}={v!r} must be a positive number")
@@ -56,7 +61,8 @@ class CoordinationParams:
 @dataclass(frozen=True)
 class Peer:
     """What a robot knows of another: priority, pose (x, y, theta), remaining path, and whether it is
-    parked (arrived or idle: it will not move on by itself) or returning to a goal it reached once."""
+    parked (arrived or idle: it will not move on by itself), returning to a goal it reached once, or
+    starving (it has waited ``starve_after`` s on its goal)."""
 
     name: str
     priority: int
@@ -64,15 +70,17 @@ class Peer:
     remaining: np.ndarray   # (K, 2), K >= 1
     parked: bool = False
     returning: bool = False
+    starving: bool = False
 
     @property
-    def rank(self) -> Tuple[int, int, str]:
-        return rank_of(self.priority, self.parked or self.returning, self.name)
+    def rank(self) -> Tuple[int, int, int, str]:
+        return rank_of(self.priority, self.parked or self.returning, self.name, self.starving)
 
 
-def rank_of(priority: int, done: bool, name: str) -> Tuple[int, int, str]:
-    """Lower ranks first: robots on their way by priority, then parked/returning ones (name breaks ties)."""
-    return (1 if done else 0, int(priority), name)
+def rank_of(priority: int, done: bool, name: str, starving: bool = False) -> Tuple[int, int, int, str]:
+    """Lower ranks first: robots on their way (starving ones first), by priority, then parked and
+    returning ones (the name breaks ties)."""
+    return (1 if done else 0, 0 if starving and not done else 1, int(priority), name)
 
 
 @dataclass
@@ -128,11 +136,12 @@ class Coordinator:
         self.params = params or CoordinationParams()
 
     def decide(self, pose: Sequence[float], own_remaining: np.ndarray, peers: Dict[str, Peer],
-               done: bool = False, siding: Optional[Sequence[float]] = None) -> Decision:
+               done: bool = False, siding: Optional[Sequence[float]] = None, starving: bool = False) -> Decision:
         """The decision for a robot at ``pose`` with ``own_remaining`` path; ``done``: it is parked or
-        returning (ranks low); ``siding``: the point it is giving way to (checked instead of the pose)."""
+        returning (ranks low); ``siding``: the point it is giving way to (checked instead of the pose);
+        ``starving``: it has waited ``starve_after`` s on its goal (ranks high)."""
         p = self.params
-        me = rank_of(self.priority, done, self.name)
+        me = rank_of(self.priority, done, self.name, starving)
         x, y, th = float(pose[0]), float(pose[1]), float(pose[2])
         others = [q for q in peers.values() if q.name != self.name]
         higher = sorted((q for q in others if q.rank < me), key=lambda q: q.rank)

@@ -39,7 +39,7 @@ class State(enum.Enum):
 
 @dataclass(frozen=True)
 class Event:
-    """Something a control step did: ``kind`` is replanned | arrived | blocked | gave_way | deadlock."""
+    """Something a control step did: ``kind`` is replanned | arrived | blocked | gave_way | deadlock | starving."""
 
     kind: str
     detail: str = ""
@@ -94,6 +94,7 @@ class Mission:
         self.goal: Optional[np.ndarray] = None
         self.siding: Optional[np.ndarray] = None   # where the robot drives while giving way
         self.returning = False                     # it reached this goal once (ranks below the others)
+        self.waited, self.starving = 0.0, False
         self.waiting_for: Optional[str] = None
         self._last_pose: Optional[np.ndarray] = None
         self._plans = 0
@@ -111,9 +112,14 @@ class Mission:
         """Parked or returning: ranks below every robot still on its way."""
         return self.state != State.DRIVING or self.returning
 
+    def peer(self, pose: Sequence[float]) -> Peer:
+        """What the other robots know of this one (the ROS node announces the same on its topics)."""
+        return Peer(self.robot, self.coordinator.priority, pose, self.remaining(pose),
+                    parked=self.state != State.DRIVING, returning=self.returning, starving=self.starving)
+
     @property
     def rank(self):
-        return rank_of(self.coordinator.priority, self.done, self.robot)
+        return rank_of(self.coordinator.priority, self.done, self.robot, self.starving)
 
     # -- planning ------------------------------------------------------------------------------------
     def plan_to(self, goal: Sequence[float], pose: Sequence[float], extra_obstacles=(), run_id: str = "") -> PlanResult:
@@ -126,6 +132,7 @@ class Mission:
         self.record = RunRecord.planned(result, params, self.robot, start, goal, run_id=run_id, attempts=attempts)
         self.result = result
         self.siding, self.returning, self._strikes = None, False, {}
+        self.waited, self.starving = 0.0, False   # s waited or giving way on this goal; ranks first once long
         if result:
             self.goal = np.asarray(goal[:2], dtype=float)
             self._final = self._taken = False
@@ -228,13 +235,21 @@ class Mission:
                 rec.driven_distance += float(np.hypot(*(pose[:2] - self._last_pose[:2])))
             rec.drive_time_s += dt
         self._last_pose = pose
-        d = self.coordinator.decide(pose, self.remaining(pose), peers, done=self.done, siding=self.siding)
+        d = self.coordinator.decide(pose, self.remaining(pose), peers, done=self.done, siding=self.siding,
+                                    starving=self.starving)
         if d.give_way_to and self._give_way(pose, peers, d.give_way_to, out):
             return out
         if d.waiting_for != self.waiting_for and d.waiting_for is not None:
             out.events.append(Event("blocked", d.reason))
         self.waiting_for = d.waiting_for
         counted = min(dt, COUNTED_TICK)
+        if not self.done and (d.scale == 0.0 or d.waiting_for is not None or self.siding is not None):
+            self.waited += counted
+            starve_after = self.coordinator.params.starve_after
+            if not self.starving and self.waited >= starve_after:
+                self.starving = True
+                out.events.append(Event("starving", f"waited or gave way {starve_after:.0f} s on this goal: "
+                                                    f"ranks above the robots that have not"))
         blocker = self.detector.update(pose, peers.get(d.waiting_for) if d.waiting_for else None, counted)
         if blocker is not None:
             self._resolve_deadlock(pose, peers, blocker, d.reason, out)

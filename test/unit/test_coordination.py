@@ -20,8 +20,7 @@ CORRIDOR = os.path.join(HERE, "..", "worlds", "corridor.world")
 
 
 def peers_of(missions, poses):
-    return {r: Peer(r, m.coordinator.priority, poses[r], m.remaining(poses[r]), parked=m.state != State.DRIVING,
-                    returning=m.returning) for r, m in missions.items()}
+    return {r: m.peer(poses[r]) for r, m in missions.items()}
 
 
 def drive(missions, poses, world=None, t_max=300.0):
@@ -240,3 +239,24 @@ def test_geometry_helpers_and_params():
     boxes = parked_obstacles({"r1": Peer("r1", 0, (0.0, 0.3, 0.0), np.array([[0.0, 0.3]]), parked=True)}, 0.3)
     assert len(boxes) == 1 and boxes[0].contains(0.0, 0.3)
     assert boxes[0].size_x / 2 + 0.3 >= CoordinationParams().safe_distance
+
+
+
+def cross_a_higher_robot_that_never_clears(starve_after, steps=2000):
+    """r1 ranks first and stays on its way with a path across r2's route that never clears (as a
+    higher robot that keeps receiving goals across it): r2 from (-3, 0) to (3, 0) on an open floor."""
+    world = World(bounds=(-4.0, 4.0, -4.0, 4.0))
+    m = Mission("r2", world, PlannerParams.from_dict({"algorithm": "visibility"}), priority=1,
+                coordination=CoordinationParams(starve_after=starve_after))
+    pose = np.array([-3.0, 0.0, 0.0])
+    assert m.plan_to((3.0, 0.0), pose)
+    r1 = np.array([0.0, 2.5, -np.pi / 2])
+    kinds = drive_alone(m, pose, {"r1": Peer("r1", 0, r1, np.array([[0.0, 2.5], [0.0, -2.5]]))}, steps, r1[:2])
+    return m, kinds
+
+
+def test_a_robot_kept_waiting_by_a_higher_one_starves_then_ranks_first_and_arrives():
+    m, kinds = cross_a_higher_robot_that_never_clears(starve_after=20.0)
+    assert m.state == State.ARRIVED and "starving" in kinds, kinds
+    starved, kinds = cross_a_higher_robot_that_never_clears(starve_after=1e6)   # without it: for ever
+    assert starved.state == State.DRIVING and not starved.record.arrived and "starving" not in kinds

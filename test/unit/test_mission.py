@@ -3,7 +3,6 @@ import numpy as np
 import pytest
 
 from path_planning.control import unicycle_step
-from path_planning.coordination import Peer
 from path_planning.mission import Mission, State
 from path_planning.params import load_params
 from path_planning.world import build_world
@@ -15,8 +14,7 @@ QUERIES = {"r1": ((3.0, -2.0), (-2.5, -0.5)), "r2": ((2.0, 3.0), (-0.5, -4.0))}
 def drive(missions, poses, world, t_max=400.0, dt=0.05):
     min_dist, wall_hits, t = np.inf, [], 0.0
     while t < t_max and any(m.state == State.DRIVING for m in missions.values()):
-        peers = {r: Peer(r, m.coordinator.priority, poses[r], m.remaining(poses[r]),
-                         parked=m.state != State.DRIVING, returning=m.returning) for r, m in missions.items()}
+        peers = {r: m.peer(poses[r]) for r, m in missions.items()}
         for r, m in missions.items():
             tick = m.tick(poses[r], peers, dt)
             poses[r] = unicycle_step(poses[r], tick.u, tick.w, dt)

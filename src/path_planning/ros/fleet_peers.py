@@ -2,7 +2,7 @@
 
 Every robot's planner publishes ``/rX/planner/reserved`` (nav_msgs/Path: its remaining path, or its
 position when parked) and ``/rX/planner/status`` (std_msgs/String, latched JSON: ``priority``,
-``parked``, ``returning``, ``waiting_for``); the poses come from tf. The fleet's robots are the
+``parked``, ``returning``, ``waiting_for``, ``starving``); the poses come from tf. The fleet's robots are the
 node's ``~robots`` or, when not given, the ``/fleet/robots`` parameter that the fleet launch sets, so
 a planner started by a second roslaunch on another host finds its peers through the master. A peer
 that stops announcing its path (:mod:`path_planning.liveness`) is parked where it stands, and logged.
@@ -89,13 +89,13 @@ class FleetPeers:
                 rem = pose[:2].reshape(1, 2)
             out[other] = Peer(other, int(st.get("priority", self.robots.index(other))), pose, rem,
                               parked=silent or bool(st.get("parked", len(rem) <= 1)),
-                              returning=bool(st.get("returning", False)))
+                              returning=bool(st.get("returning", False)), starving=bool(st.get("starving", False)))
         return out
 
     def publish_status(self, mission) -> None:
         """This robot's status, when it changed."""
         st = {"priority": self.priority, "parked": mission.state.value != "driving", "returning": mission.returning,
-              "waiting_for": mission.waiting_for, "siding": mission.siding is not None}
+              "waiting_for": mission.waiting_for, "siding": mission.siding is not None, "starving": mission.starving}
         if st != self._last:
             self.pub_status.publish(String(data=json.dumps(st)))
             self._last = st
