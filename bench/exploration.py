@@ -82,21 +82,37 @@ def run(name, wfile, spawns, region, robots, noise, port, out_prefix, max_time):
     p = subprocess.run(args, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                        timeout=3600)
     wall = time.time() - t0
-    m = re.search(r"exploration finished after (\d+) s of sim time", p.stdout)
-    sim = float(m.group(1)) if m else float("nan")
-    maxed = "~max_time" in p.stdout
     with open(mapname + ".log", "w") as f:
-        f.write(p.stdout)
-    return mapname, sim, wall, maxed, p.stdout.count("blacklisted")
+        f.write(p.stdout + f"\nbench: {wall:.0f} s of wall time\n")
+    return outcome(mapname, p.stdout, wall)
+
+
+def read_log(name, wfile, spawns, region, robots, noise, port, out_prefix, max_time):
+    """The outcome of an earlier :func:`run` (same arguments), from its log."""
+    mapname = f"{out_prefix}_{name}_{len(robots)}r_{'noise' if noise else 'truth'}"
+    with open(mapname + ".log") as f:
+        text = f.read()
+    m = re.search(r"bench: (\d+) s of wall time", text)
+    return outcome(mapname, text, float(m.group(1)) if m else float("nan"))
+
+
+def outcome(mapname, log, wall):
+    """(map name, sim s to finish, wall s, max_time reached, blacklisted goals) of a run's log."""
+    m = re.search(r"exploration finished after (\d+) s of sim time", log)
+    sim = float(m.group(1)) if m else float("nan")
+    return mapname, sim, wall, "~max_time" in log, log.count("blacklisted")
 
 
 def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--worlds", default="mundo,turtlebot3_world", help="comma-separated: mundo, turtlebot3_world")
     p.add_argument("--noise", type=float, default=0.05, help="odom_noise of the noisy runs")
+    p.add_argument("--poses", default="truth,noise", help="comma-separated: truth (ground truth), noise (odometry noise + correction)")
+    p.add_argument("--robots", default="1,2", help="comma-separated robot counts: 1, 2")
     p.add_argument("--max-time", type=float, default=1500.0, help="s of sim time per run")
     p.add_argument("--parallel", type=int, default=1, help="runs at once (sim time is what is measured)")
     p.add_argument("--png", default="", help="write PREFIX_<world>_<robots>r_<poses>.png renderings")
+    p.add_argument("--no-run", action="store_true", help="only evaluate the maps and logs of an earlier run at --out")
     p.add_argument("--out", default=os.path.join(tempfile.gettempdir(), "exploration_bench"),
                    help="prefix of the saved maps and logs")
     a = p.parse_args()
@@ -107,12 +123,12 @@ def main():
             print(f"skipping {name}: not available (shared testdata missing?)")
             continue
         wfile, spawns, region = known[name]
-        for noise in (0.0, a.noise):
-            for robots in (["r1"], ["r1", "r2"]):
+        for noise in [{"truth": 0.0, "noise": a.noise}[k] for k in a.poses.split(",")]:
+            for robots in [["r1", "r2"][:int(k)] for k in a.robots.split(",")]:
                 jobs.append((name, wfile, {r: spawns[r] for r in robots}, region, robots, noise))
     os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
     with ThreadPoolExecutor(max_workers=max(1, a.parallel)) as pool:
-        futures = [pool.submit(run, n, w, s, rg, rb, nz, 11600 + k, a.out, a.max_time)
+        futures = [pool.submit(read_log if a.no_run else run, n, w, s, rg, rb, nz, 11600 + k, a.out, a.max_time)
                    for k, (n, w, s, rg, rb, nz) in enumerate(jobs)]
         results = [f.result() for f in futures]
     print(f"exploration: frontiers (explore_lite rules), no routes; F1 against the true walls (1 cell), "
@@ -127,8 +143,8 @@ def main():
         except Exception as exc:  # noqa: BLE001  (a run that saved nothing is reported, not fatal)
             print(f"{name:<17} {len(robots):>6} {'noise+correct' if noise else 'ground truth':<16} no map: {exc}")
             continue
-        q = map_quality(grid, world)
         ref = reachable_free(world, grid, spawns, region)
+        q = map_quality(grid, world, reachable=ref)
         explored = float((ref & (grid.data >= 0)).sum()) / max(int(ref.sum()), 1)
         poses = "noise+correct" if noise else "ground truth"
         print(f"{name:<17} {len(robots):>6} {poses:<16} {sim:7.0f} {wall:7.0f} {q.f1:6.3f} {q.precision:6.3f} "
@@ -136,7 +152,7 @@ def main():
         if a.png:
             render(grid, world, f"{a.png}_{name}_{len(robots)}r_{'noise' if noise else 'truth'}.png",
                    f"{name}, {len(robots)} robot(s), {poses}: {sim:.0f} s sim, F1 {q.f1:.3f}, "
-                   f"explored {100 * explored:.1f}%")
+                   f"explored {100 * explored:.1f}%", limits=region)
 
 
 if __name__ == "__main__":

@@ -18,13 +18,15 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 sys.path.insert(0, os.path.join(ROOT, "src"))
 
 from path_planning.mapping.mapper import MapperConfig  # noqa: E402
-from path_planning.mapping.metrics import map_quality  # noqa: E402
+from path_planning.mapping.metrics import map_quality, wall_raster  # noqa: E402
 from path_planning.mapping.offline import map_world  # noqa: E402
 from path_planning.sim import SimParams  # noqa: E402
 from path_planning.world import load_world  # noqa: E402
 
 
-def render(grid, world, path, title):
+def render(grid, world, path, title, limits=(-6.0, 6.0, -6.0, 6.0)):
+    """PNG of ``grid`` (grey unknown, white free, black occupied) with the outline of ``world``'s
+    walls in red (any solid kind, as the metrics rasterise them) over ``limits`` (x0, x1, y0, y1)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -35,11 +37,11 @@ def render(grid, world, path, title):
     ext = (x0, x0 + grid.width * grid.resolution, y0, y0 + grid.height * grid.resolution)
     fig, ax = plt.subplots(figsize=(7, 7))
     ax.imshow(img, origin="lower", cmap="gray", vmin=0, vmax=1, extent=ext, interpolation="nearest")
-    for b in world.walls:
-        c = b.corners()
-        ax.plot(np.r_[c[:, 0], c[0, 0]], np.r_[c[:, 1], c[0, 1]], "r-", lw=0.6)
-    ax.set_xlim(-6, 6)
-    ax.set_ylim(-6, 6)
+    xs = x0 + grid.resolution * (np.arange(grid.width) + 0.5)
+    ys = y0 + grid.resolution * (np.arange(grid.height) + 0.5)
+    ax.contour(xs, ys, wall_raster(world, grid).astype(float), levels=[0.5], colors="r", linewidths=0.6)
+    ax.set_xlim(limits[0], limits[1])
+    ax.set_ylim(limits[2], limits[3])
     ax.set_title(title, fontsize=9)
     fig.savefig(path, dpi=110, bbox_inches="tight")
     plt.close(fig)

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from path_planning.mapio import OccupancyGrid
-from path_planning.errors import ParamError
+from path_planning.errors import MapError, ParamError
 from path_planning.mapping.exploration import (DEFAULT_ROUTES, GrowthMonitor, WaypointFollower,
                                                parse_routes, route_problems)
 from path_planning.mapping.grid import GridSpec, LogOddsGrid, SensorModel, trace_rays
@@ -127,6 +127,24 @@ def test_metrics_perfect_shifted_and_empty_maps():
     assert map_quality(empty, world).f1 == 0.0
 
 
+def test_recall_counts_only_the_wall_faces_bordering_the_reachable_area():
+    # a thick enclosing wall: its outer faces are out of every laser's sight
+    world = World(boxes=(Box("n", 0.0, 1.0, 2.4, 0.4), Box("s", 0.0, -1.0, 2.4, 0.4),
+                         Box("e", 1.0, 0.0, 0.4, 2.4), Box("w", -1.0, 0.0, 0.4, 2.4)))
+    grid = OccupancyGrid(np.full((60, 60), -1, np.int8), 0.05, (-1.5, -1.5, 0.0))
+    walls = wall_raster(world, grid)
+    xs = -1.5 + 0.05 * (np.arange(60) + 0.5)
+    inside = (np.abs(xs)[:, None] < 0.8) & (np.abs(xs)[None, :] < 0.8) & ~walls
+    seen = walls & np.roll(inside, 1, 0) | walls & np.roll(inside, -1, 0) | walls & np.roll(inside, 1, 1) \
+        | walls & np.roll(inside, -1, 1)
+    inner = OccupancyGrid(np.where(seen, 100, 0).astype(np.int8), 0.05, (-1.5, -1.5, 0.0))
+    assert map_quality(inner, world).recall < 0.6
+    q = map_quality(inner, world, reachable=inside)
+    assert q.recall == 1.0 and q.precision == 1.0
+    with pytest.raises(MapError):
+        map_quality(inner, world, reachable=inside[:-1])
+
+
 def test_wall_raster_agrees_with_box_contains_for_a_rotated_wall():
     box = Box("d", 0.1, -0.2, 2.0, 0.2, yaw=0.6)
     grid = OccupancyGrid(np.zeros((60, 70), np.int8), 0.05, (-1.5, -1.6, 0.0))
@@ -151,7 +169,8 @@ def test_matcher_recovers_a_perturbed_pose(offset):
     g = _room_map(world, [(-2.0, -1.0, 0.0), (-1.5, 1.2, 1.0), (0.0, -1.2, 2.0)])
     true = (-0.8, 0.2, 0.4)
     guess = (true[0] + offset[0], true[1] + offset[1], true[2] + offset[2])
-    res = CorrelativeMatcher().match(g, guess, scan(world, true), ANGLES, R_MIN, R_MAX)
+    # the odometry error of 0.5 m and a turn of 1 rad since the last scan (the prior's width)
+    res = CorrelativeMatcher().match(g, guess, scan(world, true), ANGLES, R_MIN, R_MAX, motion=(0.5, 1.0))
     assert res.accepted
     assert math.hypot(res.pose[0] - true[0], res.pose[1] - true[1]) < 0.06, res  # about one cell
     assert abs(res.pose[2] - true[2]) < 0.015, res

@@ -87,7 +87,9 @@ class MultiRobotMapper:
         ranges = self._drop_other_robots(name, guess, ranges, angles)
         pose = guess
         if self.config.correct and t.scans >= self.config.min_scans_before_matching:
-            result = self.matcher.match(self.grid, guess, ranges, angles, range_min, range_max, t.scan_offset)
+            step = compose(inverse(t.last_odom), odom_pose)
+            result = self.matcher.match(self.grid, guess, ranges, angles, range_min, range_max, t.scan_offset,
+                                        motion=(float(np.hypot(step[0], step[1])), abs(step[2])))
             t.last_match = result
             if result:
                 pose = result.pose

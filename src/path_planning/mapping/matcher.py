@@ -4,8 +4,10 @@ The scan's end points are scored against a log-likelihood field of the current m
 the nearest occupied cell, Gaussian of width ``sigma``), over every pose of a window around the
 predicted pose: first exhaustively on a grid of one cell × ``coarse_yaw_step`` (all candidates in one
 numpy expression), then on a finer grid around the best with bilinear interpolation. A Gaussian prior
-on the offset from the prediction keeps the pose where the scan alone cannot tell (a single straight
-wall). End points are scored only against cells hit by beams travelling the same way (see
+on the offset from the prediction (the odometry motion model: its widths grow with the distance and
+the turn since the last scan, Thrun et al. §5.4) keeps the pose where the scan alone cannot tell (a
+single straight wall), so that the estimate there moves with odometry and not with the map's
+discretization. End points are scored only against cells hit by beams travelling the same way (see
 ``grid``), so the far face of a thin wall never attracts them. Olson, "Real-time correlative scan matching", ICRA 2009. ROS-free.
 """
 from __future__ import annotations
@@ -31,12 +33,16 @@ class MatcherConfig:
     fine_steps: int = 2              # refinement rounds, each halving the step
     sigma: float = 0.05              # m, width of the likelihood field
     p_random: float = 0.05           # probability of a reading unexplained by the map
-    prior_xy: float = 0.07           # m, std of the prior on the translation offset
-    prior_yaw: float = 0.05          # rad, std of the prior on the heading offset
+    prior_xy: float = 0.02           # m, std of the prior on the translation offset at rest
+    prior_xy_per_m: float = 0.2      # its growth per m travelled since the last scan
+    prior_yaw: float = 0.01          # rad, std of the prior on the heading offset at rest
+    prior_yaw_per_rad: float = 0.1   # its growth per rad turned since the last scan
+    prior_yaw_per_m: float = 0.05    # rad, its growth per m travelled since the last scan
     max_points: int = 180            # beams used (evenly subsampled)
-    effective_points: float = 10.0   # a scan's readings are correlated: weigh it as this many
+    effective_points: float = 30.0   # a scan's readings are correlated: weigh it as this many
                                      # independent ones against the prior
-    min_points: int = 40             # fewer usable end points: keep the prediction
+    min_points: int = 10             # fewer usable end points: keep the prediction (in open space a
+                                     # few points on one wall still hold the heading)
     min_incidence_cos: float = 0.3   # drop end points hit at grazing incidence (> ~72° off the normal)
     min_inliers: float = 0.35        # fraction of end points within 2σ of the map at the best pose
 
@@ -44,6 +50,15 @@ class MatcherConfig:
         for name in ("search_xy", "search_yaw", "coarse_yaw_step", "sigma", "prior_xy", "prior_yaw"):
             if not getattr(self, name) > 0:
                 raise ParamError(f"matcher parameter '{name}' must be > 0, got {getattr(self, name)!r}")
+        for name in ("prior_xy_per_m", "prior_yaw_per_rad", "prior_yaw_per_m"):
+            if not getattr(self, name) >= 0:
+                raise ParamError(f"matcher parameter '{name}' must be >= 0, got {getattr(self, name)!r}")
+
+    def prior_widths(self, motion: Sequence[float]) -> Tuple[float, float]:
+        """Prior stds (m, rad) after moving ``motion`` = (distance m, |turn| rad) since the last scan."""
+        dist, turn = abs(float(motion[0])), abs(float(motion[1]))
+        return (self.prior_xy + self.prior_xy_per_m * dist,
+                self.prior_yaw + self.prior_yaw_per_rad * turn + self.prior_yaw_per_m * dist)
         if not 0 < self.p_random < 1:
             raise ParamError(f"matcher parameter 'p_random' must be in (0, 1), got {self.p_random!r}")
 
@@ -67,6 +82,7 @@ class _Window:
     end points (base frame) with their direction sectors."""
 
     field: np.ndarray
+    prior: Tuple[float, float]  # m, rad: stds of the motion prior
     origin: np.ndarray       # m, world position of field cell (0, 0)'s corner
     res: float               # m per cell
     n_xy: int                # translation window half width, cells
@@ -90,8 +106,10 @@ class CorrelativeMatcher:
 
     def match(self, grid: LogOddsGrid, guess: Sequence[float], ranges: np.ndarray, angles: np.ndarray,
               range_min: float, range_max: float,
-              scan_offset: Sequence[float] = (0.0, 0.0, 0.0)) -> MatchResult:
-        """Correct the base pose ``guess`` (x, y, yaw); the scanner sits at ``scan_offset`` on the base.
+              scan_offset: Sequence[float] = (0.0, 0.0, 0.0),
+              motion: Sequence[float] = (0.0, 0.0)) -> MatchResult:
+        """Correct the base pose ``guess`` (x, y, yaw); the scanner sits at ``scan_offset`` on the base;
+        ``motion`` (m, rad) is the odometry's distance and turn since the last scan (the prior's width).
 
         End points → likelihood window around them → coarse search (every heading, integer cell
         shifts) → bilinear refinement → accepted if enough end points lie near the map."""
@@ -102,7 +120,7 @@ class CorrelativeMatcher:
         if n < cfg.min_points:
             return MatchResult(guess, False, 0.0, n)
         sector = direction_bin(guess[2] + scan_offset[2] + beam)  # the window changes the heading by < one sector
-        win = self._window(grid, guess, px, py, sector)
+        win = self._window(grid, guess, px, py, sector, cfg.prior_widths(motion))
         if win is None:
             return MatchResult(guess, False, 0.0, n)
         weight = cfg.effective_points / n
@@ -129,7 +147,7 @@ class CorrelativeMatcher:
         ox, oy, oyaw = scan_offset
         return ox + r * np.cos(oyaw + a), oy + r * np.sin(oyaw + a), a
 
-    def _window(self, grid: LogOddsGrid, guess, px, py, sector) -> Optional["_Window"]:
+    def _window(self, grid: LogOddsGrid, guess, px, py, sector, prior) -> Optional["_Window"]:
         """The likelihood field around the end points at ``guess``, padded for the search; None when
         the map there is still empty."""
         cfg = self.config
@@ -146,11 +164,12 @@ class CorrelativeMatcher:
             return None
         field = np.pad(field, ((0, 0), (pad, pad), (pad, pad)), constant_values=floor)
         origin = np.array(grid.spec.origin) + res * (np.array([i0, j0]) - pad)
-        return _Window(field, origin, res, n_xy, px, py, sector)
+        return _Window(field, prior, origin, res, n_xy, px, py, sector)
 
-    def _log_prior(self, dx, dy, dyaw):
-        cfg = self.config
-        return -0.5 * ((dx ** 2 + dy ** 2) / cfg.prior_xy ** 2 + (dyaw / cfg.prior_yaw) ** 2)
+    @staticmethod
+    def _log_prior(win: "_Window", dx, dy, dyaw):
+        sxy, syaw = win.prior
+        return -0.5 * ((dx ** 2 + dy ** 2) / sxy ** 2 + (dyaw / syaw) ** 2)
 
     def _coarse(self, win: "_Window", guess, weight: float) -> Tuple[float, float, float]:
         """Best offset (dx, dy, dyaw) over the whole window: for each heading the scan is rotated
@@ -171,7 +190,7 @@ class CorrelativeMatcher:
         off_yaw = np.broadcast_to(dyaw[:, None], score.shape)
         off_x = np.broadcast_to(win.res * shift_x.ravel()[None, :], score.shape)
         off_y = np.broadcast_to(win.res * shift_y.ravel()[None, :], score.shape)
-        score = weight * score + self._log_prior(off_x, off_y, off_yaw)
+        score = weight * score + self._log_prior(win, off_x, off_y, off_yaw)
         best = np.unravel_index(int(np.argmax(score)), score.shape)
         return float(off_x[best]), float(off_y[best]), float(off_yaw[best])
 
@@ -186,7 +205,7 @@ class CorrelativeMatcher:
                                                                        bt + step_yaw * o, indexing="ij"))
             u, v = win.to_field(guess[0] + cand_x, guess[1] + cand_y, guess[2] + cand_yaw)
             s = self._score_bilinear(win.field, win.sector, u, v)
-            k = int(np.argmax(weight * s + self._log_prior(cand_x, cand_y, cand_yaw)))
+            k = int(np.argmax(weight * s + self._log_prior(win, cand_x, cand_y, cand_yaw)))
             bx, by, bt = float(cand_x[k]), float(cand_y[k]), float(cand_yaw[k])
             step_xy, step_yaw = step_xy / 2.0, step_yaw / 2.0
         return bx, by, bt

@@ -4,12 +4,14 @@ The reference is a rasterisation of the walls on the map's own grid (a cell is w
 lies inside a wall box). *Precision* is the fraction of the map's occupied cells that lie within
 ``tolerance`` cells (8-neighbourhood) of a wall cell; *recall* is the fraction of wall *face* cells
 (wall cells with a non-wall 4-neighbour — what a laser can see) that have an occupied map cell
-within ``tolerance`` cells. ROS-free.
+within ``tolerance`` cells. Given the free area the robots could reach, only faces bordering it count
+(the outer face of a world's enclosing wall is out of every laser's sight). ROS-free.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Optional
 
 import numpy as np
 from scipy.ndimage import binary_dilation, binary_erosion
@@ -59,14 +61,21 @@ def wall_raster(world: World, like: OccupancyGrid) -> np.ndarray:
     return out
 
 
-def map_quality(grid: OccupancyGrid, world: World, tolerance: int = 1, occupied: int = 65) -> MapQuality:
-    """Precision/recall/F1 of ``grid``'s occupied cells (value ≥ ``occupied``) against ``world``'s walls."""
+def map_quality(grid: OccupancyGrid, world: World, tolerance: int = 1, occupied: int = 65,
+                reachable: Optional[np.ndarray] = None) -> MapQuality:
+    """Precision/recall/F1 of ``grid``'s occupied cells (value ≥ ``occupied``) against ``world``'s walls;
+    ``reachable`` (bool, the grid's shape): the free cells the robots could reach, whose bordering
+    wall faces alone count for recall."""
     truth = wall_raster(world, grid)
     occ = np.asarray(grid.data).astype(np.int16) >= occupied
     struct = np.ones((2 * tolerance + 1, 2 * tolerance + 1), dtype=bool)
     near_wall = binary_dilation(truth, structure=struct) if tolerance > 0 else truth
     faces = truth & ~binary_erosion(truth, structure=np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], bool),
                                     border_value=1)  # off the map is not free space
+    if reachable is not None:
+        if reachable.shape != truth.shape:
+            raise MapError(f"reachable mask {reachable.shape} does not match the map {truth.shape}")
+        faces &= binary_dilation(reachable, structure=np.array([[0, 1, 0], [1, 1, 1], [0, 1, 0]], bool))
     near_occ = binary_dilation(occ, structure=struct) if tolerance > 0 else occ
     n_occ, n_face = int(occ.sum()), int(faces.sum())
     precision = float((occ & near_wall).sum()) / n_occ if n_occ else 0.0
