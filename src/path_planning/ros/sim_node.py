@@ -35,7 +35,11 @@ from tf2_msgs.msg import TFMessage
 
 from path_planning.errors import PathPlanningError, SimError, report
 from path_planning.obstacle_layer import CLICKED_BOX_SIZE
-from path_planning.srv import AddBox, AddBoxResponse
+try:
+    from path_planning.srv import AddBox, AddBoxResponse
+except ImportError as exc:   # a checkout newer than its build
+    raise ImportError(f"{exc}: the package's services are not built; run `make setup` (the catkin build "
+                      "generates them) and source env.sh again") from exc
 from path_planning.ros.conversions import set_yaw, yaw_of
 from path_planning.sim.params import SimParams, resolve_paths, robots_to_list
 from path_planning.sim.robot import LEFT_JOINT, RIGHT_JOINT, Pose2D
