@@ -73,9 +73,9 @@ def run(name, wfile, spawns, region, robots, noise, port, out_prefix, max_time):
             f"robots:=[{', '.join(robots)}]", f"map_file:={mapname}", f"max_time:={max_time}",
             f"region:=[{', '.join(str(v) for v in region)}]"]
     for r, (x, y) in spawns.items():
-        args += [f"{r}_x:={x}", f"{r}_y:={y}"]
+        args += [f"x_{r}:={x}", f"y_{r}:={y}"]
     if len(robots) == 1:   # the second robot stays parked out of the way, outside the map
-        args += ["r2_x:=30.0", "r2_y:=30.0"]
+        args += ["x_r2:=30.0", "y_r2:=30.0"]
     args += [f"odom_noise:={noise}", "seed:=1"] if noise else ["ground_truth:=true"]
     env = dict(os.environ, ROS_HOME=tempfile.mkdtemp(prefix="explore_ros_"))
     t0 = time.time()
