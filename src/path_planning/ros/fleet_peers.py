@@ -2,7 +2,7 @@
 
 Every robot's planner publishes ``/rX/planner/reserved`` (nav_msgs/Path: its remaining path, or its
 position when parked) and ``/rX/planner/status`` (std_msgs/String, latched JSON: ``priority``,
-``parked``, ``returning``, ``waiting_for``); the poses come from tf. The fleet's robots are the
+``parked``, ``returning``, ``waiting_for``, ``starving``); the poses come from tf. The fleet's robots are the
 node's ``~robots`` or, when not given, the ``/fleet/robots`` parameter that the fleet launch sets, so
 a planner started by a second roslaunch on another host finds its peers through the master. A peer
 that stops announcing its path (:mod:`path_planning.liveness`) is parked where it stands, and logged.
@@ -19,6 +19,7 @@ from nav_msgs.msg import Path
 from std_msgs.msg import String
 
 from path_planning.coordination import Peer
+from path_planning.errors import ParamError
 from path_planning.liveness import Liveness
 from path_planning.ros.conversions import path_points
 
@@ -37,6 +38,20 @@ def fleet_robots(robot: str) -> List[str]:
     if robot not in robots:
         robots.append(robot)
     return robots
+
+
+def fleet_names(wait: float = 30.0) -> List[str]:
+    """``~robots``, else ``/fleet/robots`` as soon as the fleet's launch file (started beside this
+    node) has set it; an error after ``wait`` s of wall time (start-up, not a throttle)."""
+    robots = rospy.get_param("~robots", None)
+    deadline = time.monotonic() + wait
+    while robots in (None, "", []) and not rospy.is_shutdown():
+        robots = rospy.get_param("/fleet/robots", None)
+        if robots in (None, "", []):
+            if time.monotonic() > deadline:
+                raise ParamError(f"neither ~robots nor /fleet/robots (the fleet launch's) was set within {wait:g} s")
+            time.sleep(0.2)
+    return [str(r) for r in robots or []]
 
 
 class FleetPeers:
@@ -89,13 +104,13 @@ class FleetPeers:
                 rem = pose[:2].reshape(1, 2)
             out[other] = Peer(other, int(st.get("priority", self.robots.index(other))), pose, rem,
                               parked=silent or bool(st.get("parked", len(rem) <= 1)),
-                              returning=bool(st.get("returning", False)))
+                              returning=bool(st.get("returning", False)), starving=bool(st.get("starving", False)))
         return out
 
     def publish_status(self, mission) -> None:
         """This robot's status, when it changed."""
         st = {"priority": self.priority, "parked": mission.state.value != "driving", "returning": mission.returning,
-              "waiting_for": mission.waiting_for, "siding": mission.siding is not None}
+              "waiting_for": mission.waiting_for, "siding": mission.siding is not None, "starving": mission.starving}
         if st != self._last:
             self.pub_status.publish(String(data=json.dumps(st)))
             self._last = st
