@@ -1,14 +1,17 @@
 #!/usr/bin/python3
 """The simulator's real-time factor under the full fleet bringup, as users run it: the generated
-fleet launch (simulator, planners, map server, and a robot_state_publisher per robot if the launch
-starts them) at rtf:=0, N robots with random feasible goals in the thesis world (bench/fleet.py's
-queries).
+fleet launch (simulator, planners, map server; the robots' tf comes from the simulator) at rtf:=0,
+N robots with random feasible goals in the thesis world (bench/fleet.py's queries), measured over a
+window of sim time that opens when every planner has published its plan.
 
-The machine may be shared, so besides the wall-clock RTF (sim seconds per wall second over a window
-of sim time, with the 1-minute load average) it prints each process kind's CPU seconds per simulated
-second (utime + stime from /proc, all threads, over the same window), which does not depend on what
-else the host runs, and the RTF an idle machine would give: min(cores / all processes' CPU per sim s,
-1 / the simulator's) — the simulator is one thread, so the second term is its serial bound.
+The machine may be shared, so besides the wall-clock RTF (sim seconds per wall second, with the
+1-minute load average) it prints each process kind's CPU seconds per simulated second (utime + stime
+from /proc, all threads, over the same window), which hardly depends on what else the host runs, and
+the RTF an idle machine would give: min(cores / all processes' CPU per sim s, 1 / the simulator's).
+The first term assumes the work spreads over the cores, the second is the simulator's serial bound
+(its process, receive threads included). Both assume the same CPU per sim s on an idle host (a
+loaded one inflates it somewhat: caches, context switches), so on a loaded host they are
+conservative.
 
     source env.sh && nice python3 bench/fleet_rtf.py [--robots 2 8] [--sim-seconds 60]
 """

@@ -5,8 +5,8 @@ The machine may be shared: each row also gives the node's CPU time per sim secon
 factor ("sim s / node CPU s", less sensitive to other load) and the 1-minute load average.
 
 Starts its own rosmaster on a free port and the real sim node; a subscriber process takes every
-topic (odom, ground truth, joint states, scan, tf, clock) so the node serializes everything, as with
-robot_state_publisher, controllers and rviz attached. The robots drive in circles (they bump into
+topic (odom, ground truth, joint states, scan, tf with the robots' wheel links, clock) so the node
+serializes everything, as with controllers and rviz attached. The robots drive in circles (they bump into
 walls and each other). Prints a table.
 
     source env.sh && python3 bench/sim_rtf.py [--robots 2 4 8 16] [--seconds 10] [--long 600]
@@ -161,7 +161,7 @@ def main(argv=None):
                 break
             time.sleep(0.1)
         rospy.init_node("sim_rtf_bench", anonymous=True, disable_signals=True)
-        print(f"sim node, rtf:=0, physics 240 Hz, odom/joint_states/ground_truth/tf 30 Hz, scan 5 Hz x 360 beams, "
+        print(f"sim node, rtf:=0, physics 240 Hz, odom/joint_states/ground_truth/tf (wheels included) 30 Hz, scan 5 Hz x 360 beams, "
               f"/clock 60 Hz (sim time), every topic subscribed; {os.cpu_count()} CPUs")
         print(f"load average (1, 5, 15 min) at start: {', '.join(f'{v:.2f}' for v in os.getloadavg())}")
         print(f"{'robots':>6} {'rtf (x real time)':>18} {'sim s/node CPU s':>17} {'msgs/s received':>16} "

@@ -12,7 +12,7 @@ import math
 import os
 import tempfile
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Dict, Optional, Tuple
 
 import numpy as np
@@ -145,10 +145,7 @@ class LinkFrame:
 
 @dataclass(frozen=True)
 class _Wheel:
-    parent: str
-    child: str
-    xyz: Tuple[float, float, float]
-    origin: Quaternion
+    origin: LinkFrame                  # the joint at angle 0
     axis: Tuple[float, float, float]   # unit, in the joint frame
 
 
@@ -165,7 +162,7 @@ class RobotFrames:
         w = self.wheels[joint]
         s = math.sin(angle / 2.0)
         turn = (w.axis[0] * s, w.axis[1] * s, w.axis[2] * s, math.cos(angle / 2.0))
-        return LinkFrame(w.parent, w.child, w.xyz, quaternion_multiply(w.origin, turn))
+        return replace(w.origin, rotation=quaternion_multiply(w.origin.rotation, turn))
 
 
 def read_frames(urdf_path: str) -> RobotFrames:
@@ -178,14 +175,14 @@ def read_frames(urdf_path: str) -> RobotFrames:
         parent, child = j.find("parent").get("link"), j.find("child").get("link")
         xyz, rpy = _origin(j, urdf_path)
         xyz = tuple(float(v) for v in xyz)
-        origin = quaternion_from_rpy(*rpy)
+        origin = LinkFrame(parent, child, xyz, quaternion_from_rpy(*rpy))
         if kind == "fixed":
-            fixed.append(LinkFrame(parent, child, xyz, origin))
+            fixed.append(origin)
         elif name in (LEFT_JOINT, RIGHT_JOINT):
             axis_el = j.find("axis")
             axis = np.array([float(v) for v in (axis_el.get("xyz") if axis_el is not None else "1 0 0").split()])
             axis = tuple(float(v) for v in axis / np.linalg.norm(axis))
-            wheels[name] = _Wheel(parent, child, xyz, origin, axis)
+            wheels[name] = _Wheel(origin, axis)
         else:
             raise SimError(f"{urdf_path}: joint '{name}' ({kind}) moves, but the simulator moves only "
                            f"{LEFT_JOINT} and {RIGHT_JOINT}: nothing would publish link '{child}'")
