@@ -30,10 +30,11 @@ import yaml
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.join(os.path.dirname(HERE), "tools"))
 sys.path.insert(0, os.path.join(os.path.dirname(HERE), "src"))
 
 from fleet import random_queries  # noqa: E402  (bench/fleet.py)
-from launched import free_port, launched  # noqa: E402  (bench/launched.py)
+from launched import free_port, launched  # noqa: E402  (tools/launched.py)
 from path_planning.world import build_world  # noqa: E402
 
 KINDS = ("sim_node", "planner_node", "robot_state_publisher", "map_server", "rosmaster", "rosout", "roslaunch")

@@ -1,4 +1,4 @@
-"""A launch run for a benchmark: started in its own session on a master of its own, and stopped as
+"""A launch run for a benchmark or a soak: started in a session of its own, and stopped as
 roslaunch expects (SIGINT to the whole session, SIGKILL if it lingers)."""
 from __future__ import annotations
 
