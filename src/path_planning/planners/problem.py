@@ -11,7 +11,7 @@ import numpy as np
 from scipy.ndimage import label
 from scipy.spatial import cKDTree
 
-from ..collision import CollisionChecker
+from ..collision import BoxChecker, CollisionChecker
 from .result import Status
 
 
@@ -71,10 +71,12 @@ class Problem:
         b = np.asarray(b, dtype=float)
         for end, flag in ((self.start, self.start_in_margin), (self.goal, self.goal_in_margin)):
             if flag:
-                if self._is(a, end):
-                    return self.checker.escape_free(a, b)
-                if self._is(b, end):
-                    return self.checker.escape_free(b, a)
+                if self._is(a, end) or self._is(b, end):
+                    bound = self._escape_bound()
+                    if bound is not None and not bound.segment_free(a, b):
+                        self.checker.segment_checks += 1
+                        return False
+                    return self.checker.escape_free(a, b) if self._is(a, end) else self.checker.escape_free(b, a)
         return self.checker.segment_free(a, b)
 
     def edges_free(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -89,9 +91,28 @@ class Problem:
         plain = ~special
         if plain.any():
             out[plain] = self.checker.segments_free(a[plain], b[plain])
-        for i in np.flatnonzero(special):
+        rows = np.flatnonzero(special)
+        bound = self._escape_bound() if len(rows) > 1 else None
+        if bound is not None:
+            self.checker.segment_checks += len(rows)
+            rows = rows[bound.segments_free(a[rows], b[rows])]   # rejects most ways out in one call
+        for i in rows:
             out[i] = self.edge_free(a[i], b[i])
         return out
+
+    def _escape_bound(self) -> Optional[CollisionChecker]:
+        """A box world's checker at the clearance of the start/goal inside the margin, less
+        escape_free's sampling slack: a way out never comes closer to an obstacle than its endpoint,
+        so a segment this checker rejects is no way out — a cheap exact test before the dense one
+        (cached; None for grids, whose checker is costly to rebuild)."""
+        if not isinstance(self.checker, BoxChecker):
+            return None
+        if getattr(self, "_escape_checker", None) is None:
+            c = self.checker
+            d = min(float(c.distance(p[None])[0]) for p, flag in ((self.start, self.start_in_margin),
+                                                                  (self.goal, self.goal_in_margin)) if flag)
+            self._escape_checker = c.with_clearance(max(d - 0.005, 0.0))
+        return self._escape_checker
 
     # -- feasibility -----------------------------------------------------------------------------
     def disconnected(self, resolution: float = 0.1) -> Optional[str]:
