@@ -2,13 +2,16 @@
 """Planner benchmark: the registry's planners against OMPL's on the thesis's queries (the default part),
 and the thesis's RRT/PRM rows (``--thesis``).
 
-Comparison (Planner Arena style): for every query, 50 seeds of our rrt_connect, lazy_prm (time to
-first solution, CPU) and of the anytime rrt_star, informed_rrt_star, prm_star (best cost at 10-100 ms
-of CPU time, from each run's recorded cost history), against OMPL's RRTConnect, RRTstar,
-InformedRRTstar, PRMstar and BITstar behind the same validity checker and motion validator (one solve
-per CPU-time budget, a PlannerTerminationCondition on process time). OMPL 2.0.1's Python wheel has no
-LazyPRM, so lazy_prm runs alone. Every path is re-checked by the independent audit.
-Writes ``bench/results/planners.md`` (the table) and ``bench/results/cost_vs_time.png``.
+Comparison (Planner Arena style): for every query — the thesis's six, and the stock TurtleBot3
+worlds' when shared/testdata/turtlebot3 is present (skipped, and said, when not) — 50 seeds of our
+rrt_connect, lazy_prm (time to first solution, CPU) and, on the maze and turtlebot3_world, of the
+anytime rrt_star, informed_rrt_star, prm_star, aps (best cost at 30 and 100 ms of CPU time, from each
+run's recorded cost history), against OMPL's RRTConnect, RRTstar, InformedRRTstar, PRMstar and BITstar
+behind the same validity checker and motion validator (one solve per CPU-time budget, a
+PlannerTerminationCondition on process time; PRMstar on its own wall-time solve(t), its roadmap thread
+cannot call Python). OMPL 2.0.1's Python wheel has no LazyPRM nor AnytimePathShortening, so lazy_prm
+runs alone and aps shares its rows' block with BITstar. Every path is re-checked by the independent
+audit. Writes ``bench/results/planners.md``, ``planners_anytime.md`` and ``cost_vs_time.png``.
 
 Thesis rows (``--thesis``):
 
@@ -44,7 +47,7 @@ from path_planning.collision import exact_checker  # noqa: E402
 from path_planning.params import PlannerParams  # noqa: E402
 from path_planning.planners import plan  # noqa: E402
 from path_planning.planners.problem import Problem  # noqa: E402
-from path_planning.world import build_world  # noqa: E402
+from path_planning.world import build_world, load_world  # noqa: E402
 
 WORLD = os.path.join(ROOT, "worlds", "mundo.world")
 OBST = os.path.join(ROOT, "params", "obstacles.yaml")
@@ -61,15 +64,40 @@ QUERIES = [
 MAZE = ("prueba3/r1", "prueba3/r2")
 
 
+def tb3_dir():
+    """The stock TurtleBot3 worlds (shared/testdata/turtlebot3), or None when absent."""
+    for d in (os.environ.get("PATH_PLANNING_SHARED"), "/work/shared", os.path.join(ROOT, "..", "shared")):
+        if d and os.path.isdir(os.path.join(d, "testdata", "turtlebot3", "worlds")):
+            return os.path.join(d, "testdata", "turtlebot3")
+    return None
+
+
+# The stock TurtleBot3 worlds (pillars and hexagon meshes; the house's rooms), when shared/ is present.
+TB3_QUERIES = [
+    ("tb3_world/a", "tb3:turtlebot3_world", None, (-2.0, 0.0), (2.0, 0.0)),       # across the pillars
+    ("tb3_world/b", "tb3:turtlebot3_world", None, (-0.5, -1.9), (0.5, 1.9)),
+    ("tb3_house/a", "tb3:turtlebot3_house", None, (-6.5, -3.0), (6.3, -4.5)),     # room to room
+    ("tb3_house/b", "tb3:turtlebot3_house", None, (-3.0, -2.0), (1.2, 2.5)),
+]
+ANYTIME_QUERIES = MAZE + ("tb3_world/a", "tb3_world/b")
+
+
 class Env:
-    """A world and its checker, built once (checker construction is reported, not timed per run)."""
+    """A world and its checker, built once (checker construction is reported, not timed per run).
+    ``oset``: an obstacle set of the thesis's world, or ``tb3:<name>`` for a stock TurtleBot3 world."""
 
     def __init__(self, oset: str):
         t = time.perf_counter()
-        self.world, self.oset = build_world(WORLD, oset, OBST)
+        if oset.startswith("tb3:"):
+            tb3 = tb3_dir()
+            os.environ.setdefault("GAZEBO_MODEL_PATH", os.path.join(tb3, "models"))
+            self.world = load_world(os.path.join(tb3, "worlds", oset[4:] + ".world"), warn=lambda m: None)
+            self.oset, self.region = None, None
+        else:
+            self.world, self.oset = build_world(WORLD, oset, OBST)
+            self.region = self.oset.region
         self.checker = exact_checker(self.world, 0.3)
         self.build_s = time.perf_counter() - t
-        self.region = self.oset.region
 
 
 _ENVS = {}
@@ -103,7 +131,7 @@ def run_ours(label, e: Env, start, goal, params: PlannerParams, seeds, optimal):
         lengths.append(r.raw_length)
         smooth_l.append(r.length)
         for path in (r.raw_path, r.path):
-            good, _ = audit_path(path, e.world.boxes, 0.3, e.world.bounds)
+            good, _ = audit_path(path, e.world.shapes, 0.3, e.world.bounds)
             invalid += 0 if good else 1
     return dict(label=label, n=len(seeds), ok=ok, t_med=med(times), t_p90=pct(times, 90), it=med(its),
                 nodes=med(nodes), L=med(lengths), L_opt=med(lengths) / optimal if optimal else float("nan"),
@@ -194,7 +222,7 @@ def run_ompl(name, e: Env, start, goal, seeds, optimal, region=None):
         ok += 1
         times.append(dt)
         lengths.append(float(np.hypot(*np.diff(pts, axis=0).T).sum()))
-        invalid += 0 if audit_path(pts, e.world.boxes, 0.3, e.world.bounds)[0] else 1
+        invalid += 0 if audit_path(pts, e.world.shapes, 0.3, e.world.bounds)[0] else 1
     return dict(label=f"ompl {name}", n=len(seeds), ok=ok, t_med=med(times), t_p90=pct(times, 90), it=float("nan"),
                 nodes=float("nan"), L=med(lengths), L_opt=med(lengths) / optimal, Ls=float("nan"),
                 Ls_opt=float("nan"), invalid=invalid)
@@ -253,7 +281,7 @@ def plan_rss():
 
 FIRST = (("rrt_connect", "RRTConnect"), ("lazy_prm", None))           # time to first solution
 ANYTIME = (("rrt_star", "RRTstar"), ("informed_rrt_star", "InformedRRTstar"), ("prm_star", "PRMstar"),
-           (None, "BITstar"))
+           ("aps", "BITstar"))   # OMPL 2.0.1's wheel has no AnytimePathShortening: BIT* is its best anytime
 BUDGETS = (0.03, 0.1)                                                    # s of CPU time (the acceptance's)
 
 
@@ -264,7 +292,7 @@ def ours_first(alg, e, start, goal, seeds):
         if r:
             ok += 1
             times.append(r.stats["solve_cpu_s"])
-            bad += 0 if audit_path(r.path, e.world.boxes, 0.3, e.world.bounds)[0] else 1
+            bad += 0 if audit_path(r.path, e.world.shapes, 0.3, e.world.bounds)[0] else 1
     return ok, times, bad
 
 
@@ -276,7 +304,7 @@ def ompl_first(name, e, start, goal, seeds):
         if found:
             ok += 1
             times.append(dt)
-            bad += 0 if audit_path(pts, e.world.boxes, 0.3, e.world.bounds)[0] else 1
+            bad += 0 if audit_path(pts, e.world.shapes, 0.3, e.world.bounds)[0] else 1
     return ok, times, bad
 
 
@@ -292,7 +320,7 @@ def ours_anytime(alg, e, start, goal, seeds, optimal):
             c = min([c for tt, c in hist if tt <= t], default=math.inf)
             ratios[t].append(c / optimal)
         if r:
-            bad += 0 if audit_path(r.path, e.world.boxes, 0.3, e.world.bounds)[0] else 1
+            bad += 0 if audit_path(r.path, e.world.shapes, 0.3, e.world.bounds)[0] else 1
     return ratios, bad
 
 
@@ -305,7 +333,7 @@ def ompl_anytime(name, e, start, goal, seeds, optimal):
             found, _, pts = ompl_solve(ob, og, space, si, name, start, goal, s, t)
             ratios[t].append(float(np.hypot(*np.diff(pts, axis=0).T).sum()) / optimal if found else math.inf)
             if found:
-                bad += 0 if audit_path(pts, e.world.boxes, 0.3, e.world.bounds)[0] else 1
+                bad += 0 if audit_path(pts, e.world.shapes, 0.3, e.world.bounds)[0] else 1
     return ratios, bad
 
 
@@ -337,7 +365,7 @@ def compare(seeds, queries, have_ompl, part="both", anytime_seeds=None):
               "| query | planner | " + " | ".join(f"{t * 1e3:.0f} ms" for t in BUDGETS) + " | solved@100ms | bad |",
               "|---|---|" + "---|" * len(BUDGETS) + "---|---|"]
     for name, o_rrt, _, start, goal in queries:
-        if name not in MAZE:
+        if name not in ANYTIME_QUERIES:
             continue
         e = env(o_rrt)
         optimal = plan(e.world, start, goal, PlannerParams(algorithm="visibility"), checker=e.checker).length
@@ -367,9 +395,13 @@ def plot_curves(curves, out):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    names = sorted({q for q, _ in curves})
-    fig, axes = plt.subplots(1, len(names), figsize=(6 * len(names), 4.5), squeeze=False)
-    for ax, q in zip(axes[0], names):
+    names = sorted({q for q, _ in curves}, key=lambda q: (not q.startswith("prueba"), q))
+    cols = min(2, len(names))
+    rows = -(-len(names) // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(6 * cols, 4.5 * rows), squeeze=False)
+    for ax in axes.flat[len(names):]:
+        ax.axis("off")
+    for ax, q in zip(axes.flat, names):
         for (qq, label), meds in sorted(curves.items()):
             if qq == q:
                 ys = [m if math.isfinite(m) else np.nan for m in meds]
@@ -398,6 +430,9 @@ def main(argv=None):
     n_seeds = 10 if args.quick else args.seeds
     seeds = list(range(n_seeds))
     queries = [q for q in QUERIES if not args.quick or q[0] in MAZE]
+    tb3_queries = [] if args.quick or args.thesis or tb3_dir() is None else TB3_QUERIES
+    if tb3_dir() is None:
+        print("shared/testdata/turtlebot3 is absent: the TurtleBot3 worlds' queries are skipped")
     ob, og_or_err = ompl_modules()
     have_ompl = ob is not None and not args.no_ompl
     if ob is None and not args.no_ompl:
@@ -406,7 +441,7 @@ def main(argv=None):
               f"  /tmp/benchvenv/bin/python bench/planners.py\n"
               f"Running without the OMPL comparison.\n")
     if not args.thesis:
-        compare(seeds, queries, have_ompl, args.part,
+        compare(seeds, queries + tb3_queries, have_ompl, args.part,
                 list(range(args.anytime_seeds)) if args.anytime_seeds else None)
         sys.stdout.flush()
         if have_ompl:
@@ -424,7 +459,7 @@ def main(argv=None):
         print(fmt_row(name, dict(label="visibility (opt)", n=1, ok=int(bool(opt_r)), t_med=opt_r.time_s,
                                  t_p90=opt_r.time_s, it=0, nodes=opt_r.nodes, L=opt_r.length, L_opt=1.0,
                                  Ls=float("nan"), Ls_opt=float("nan"),
-                                 invalid=0 if audit_path(opt_r.path, e_r.world.boxes, 0.3, e_r.world.bounds)[0] else 1)))
+                                 invalid=0 if audit_path(opt_r.path, e_r.world.shapes, 0.3, e_r.world.bounds)[0] else 1)))
         base = PlannerParams(smooth=True)
         rows = [
             ("rrt s0.7", e_r, base.with_overrides(algorithm="rrt", sigma=0.7), opt_r.length),
