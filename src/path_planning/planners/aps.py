@@ -3,12 +3,13 @@ PathSimplifier): a roadmap grown in batches — uniform samples until start and 
 samples in the informed ellipse of the best cost (Gammell et al. 2014), the only states that can
 still shorten the path — each new node linked to its k(n) = ⌈k_factor·e·(1 + 1/d)·log n⌉ nearest
 neighbours (the PRM* rate, d = 2; every new edge checked once, in one vectorized call per batch).
-After each batch the roadmap's shortest path (Dijkstra) is shortened when it changed: random and
-greedy shortcuts, then :func:`tighten` pulls its vertices toward the straight line between their
+After each batch the roadmap's shortest path (Dijkstra) is shortened when it changed (optionally random
+and greedy shortcuts first): :func:`tighten` pulls its vertices toward the straight line between their
 neighbours, subdividing so that the path wraps the inflated corners' arcs, as a taut string would.
-Every move goes through the problem's motion validator, so the path stays valid. Sampling keeps
-going, so a shorter route around other obstacles (another homotopy class) replaces the incumbent
-when its shortened length is lower.
+Every move goes through the problem's motion validator, so the path stays valid. Shortening is
+interleaved with sampling — a few passes per batch on the new path, a few on the incumbent until it
+stops shortening — so the roadmap keeps growing, and a route around other obstacles (another
+homotopy class) replaces the incumbent when its shortened length is lower.
 """
 from __future__ import annotations
 
@@ -45,9 +46,9 @@ class Params(ParamSet):
     max_batch: int = param(400, "largest batch: bounds one batch's time so the budget is kept", "", 2, 10 ** 6,
                            integer=True)
     k_factor: float = param(0.6, "neighbour count over the PRM* rate e(1+1/d)log n", "", 0.1, 10.0)
-    shortcuts: int = param(60, "random shortcut attempts on each new roadmap path (0: none)", "", 0, 10 ** 5,
-                           integer=True)
-    passes: int = param(40, "most subdivide-and-pull passes on each new path (fewer when it stops shortening)", "",
+    shortcuts: int = param(0, "random shortcut attempts on each new roadmap path before tighten (0: none; "
+                           "tighten's own vertex drops shortcut locally, and cheaper)", "", 0, 10 ** 5, integer=True)
+    passes: int = param(4, "subdivide-and-pull passes per batch on a new roadmap path and on the incumbent", "",
                         0, 10 ** 4, integer=True)
     min_segment: float = param(0.02, "segments shorter than this are not subdivided", "m", 0.0, 10.0,
                                lo_open=True, fix=" (metres, > 0)")
@@ -111,6 +112,7 @@ def solve(problem: Problem, p: Params, rng: np.random.Generator, stop: Terminati
     ei, ej, w = [], [], []            # checked-free edges, by batch
     informed = ellipse_sampler(problem, rng)
     best, best_path, last_route = math.inf, None, None
+    settled = True                    # the incumbent stopped shortening under tighten()
     stats = {"batches": 0, "shortened": 0, "samples_drawn": 0}
     clearance = problem.checker.clearance
 
@@ -146,16 +148,22 @@ def solve(problem: Problem, p: Params, rng: np.random.Generator, stop: Terminati
         w.append(np.hypot(*(nodes[a[free]] - nodes[b[free]]).T))
         stats["batches"] += 1
         route = _shortest(nodes, n, ei, ej, w)
-        if route is None or (last_route is not None and np.array_equal(route, last_route)):
-            continue
-        last_route = route
-        cand = nodes[route]
-        offer(cand)
-        if p.shortcuts:
-            cand = shortcut(cand, problem, rng, p.shortcuts)
+        if route is not None and (last_route is None or not np.array_equal(route, last_route)):
+            last_route = route
+            cand = nodes[route]
             offer(cand)
-        tighten(cand, problem, p.passes, p.min_segment, stop, n - 2, report=offer)
-        stats["shortened"] += 1
+            if p.shortcuts:
+                cand = shortcut(cand, problem, rng, p.shortcuts)
+                offer(cand)
+            before = best
+            tighten(cand, problem, p.passes, p.min_segment, stop, n - 2, report=offer)
+            stats["shortened"] += 1
+            if best < before:
+                settled = False       # the new route is the incumbent now: polish it from here
+        if not settled and not stop.satisfied(best):
+            before = best
+            tighten(best_path, problem, p.passes, p.min_segment, stop, n - 2, report=offer)
+            settled = before - best < 1e-4
         if stop.satisfied(best):
             break
     stats["nodes"] = n
