@@ -5,12 +5,12 @@ and the thesis's RRT/PRM rows (``--thesis``).
 Comparison (Planner Arena style): for every query — the thesis's six, and the stock TurtleBot3
 worlds' when shared/testdata/turtlebot3 is present (skipped, and said, when not) — 50 seeds of our
 rrt_connect, lazy_prm (time to first solution, CPU) and, on the maze and turtlebot3_world, of the
-anytime rrt_star, informed_rrt_star, prm_star, aps (best cost at 30 and 100 ms of CPU time, from each
-run's recorded cost history), against OMPL's RRTConnect, RRTstar, InformedRRTstar, PRMstar and BITstar
+anytime rrt_star, informed_rrt_star, prm_star, bit_star, aps (best cost at 30 and 100 ms of CPU time,
+from each run's recorded cost history), against OMPL's RRTConnect, RRTstar, InformedRRTstar, PRMstar and BITstar
 behind the same validity checker and motion validator (one solve per CPU-time budget, a
 PlannerTerminationCondition on process time; PRMstar on its own wall-time solve(t), its roadmap thread
 cannot call Python). OMPL 2.0.1's Python wheel has no LazyPRM nor AnytimePathShortening, so lazy_prm
-runs alone and aps shares its rows' block with BITstar. Every path is re-checked by the independent
+and aps run alone. Every path is re-checked by the independent
 audit. Writes ``bench/results/planners.md``, ``planners_anytime.md`` and ``cost_vs_time.png``.
 
 Thesis rows (``--thesis``):
@@ -281,7 +281,7 @@ def plan_rss():
 
 FIRST = (("rrt_connect", "RRTConnect"), ("lazy_prm", None))           # time to first solution
 ANYTIME = (("rrt_star", "RRTstar"), ("informed_rrt_star", "InformedRRTstar"), ("prm_star", "PRMstar"),
-           ("aps", "BITstar"))   # OMPL 2.0.1's wheel has no AnytimePathShortening: BIT* is its best anytime
+           ("bit_star", "BITstar"), ("aps", None))   # OMPL 2.0.1's wheel has no AnytimePathShortening
 BUDGETS = (0.03, 0.1)                                                    # s of CPU time (the acceptance's)
 
 

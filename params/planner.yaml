@@ -13,7 +13,7 @@ region: null            # sampling region [x_min, x_max, y_min, y_max]; null = t
 precheck: true          # coarse free-space connectivity test: infeasible queries end at once (INFEASIBLE)
 time_limit: null        # s, time budget besides the iterations (whichever ends first); null: none
 clock: cpu              # what time_limit measures: cpu (process time) | wall
-stop_at_first: false    # anytime planners (rrt_star, informed_rrt_star, prm_star): stop at the first solution
+stop_at_first: false    # anytime planners (rrt_star, informed_rrt_star, prm_star, bit_star, aps): stop at the first solution
 cost_target: null       # m, anytime planners stop once the path is this short; null: use the whole budget
 rrt:
   sigma: 0.8            # m, step length, range [0.1, 0.9]

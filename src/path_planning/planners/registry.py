@@ -13,10 +13,10 @@ from __future__ import annotations
 from types import ModuleType
 from typing import List, Tuple
 
-from . import aps, informed_rrt_star, lazy_prm, prm, prm_star, rrt, rrt_connect, rrt_star, visibility_planner
+from . import aps, bit_star, informed_rrt_star, lazy_prm, prm, prm_star, rrt, rrt_connect, rrt_star, visibility_planner
 
 _MODULES: Tuple[ModuleType, ...] = (rrt, prm, rrt_connect, rrt_star, informed_rrt_star, prm_star, lazy_prm,
-                                      aps, visibility_planner)
+                                      aps, bit_star, visibility_planner)
 DEFAULT = "rrt_connect"   # what `plan` and the node use when no algorithm is named (params/planner.yaml says it too)
 THESIS = tuple(m.NAME for m in _MODULES if "thesis" in m.CAPABILITIES)
 
