@@ -30,7 +30,7 @@ from .smoothing import shortcut
 from .termination import Termination
 
 NAME = "aps"
-SUMMARY = "anytime path shortening: informed PRM* batches, each new roadmap path shortcut and pulled taut"
+SUMMARY = "anytime path shortening: informed PRM* batches; the roadmap path and the incumbent pulled taut"
 CAPABILITIES = frozenset({"anytime", "roadmap"})
 ITERATIONS = 20000
 _FRACTIONS = (1.0, 0.5, 0.25, 0.125)   # of the way to the neighbours' midpoint, largest valid first
