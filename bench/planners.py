@@ -24,7 +24,8 @@ validator, the way-out rule included) and the ratio our/OMPL median time is prin
 against iterations on a query with no path (feasibility precheck off), and the peak RSS of a
 ``plan`` process.
 
-Usage: bench/planners.py [--seeds 50] [--quick] [--no-ompl] [--thesis]
+Usage: bench/planners.py [--seeds 50] [--quick] [--no-ompl] [--thesis] [--part first|anytime|both]
+                         [--anytime-maze] [--jobs N]
 """
 from __future__ import annotations
 
@@ -79,7 +80,7 @@ TB3_QUERIES = [
     ("tb3_house/a", "tb3:turtlebot3_house", None, (-6.5, -3.0), (6.3, -4.5)),     # room to room
     ("tb3_house/b", "tb3:turtlebot3_house", None, (-3.0, -2.0), (1.2, 2.5)),
 ]
-ANYTIME_QUERIES = MAZE + ("tb3_world/a", "tb3_world/b")
+ANYTIME_QUERIES = MAZE + ("tb3_world/a", "tb3_world/b")   # --anytime-maze: the maze's only
 
 
 class Env:
@@ -337,10 +338,30 @@ def ompl_anytime(name, e, start, goal, seeds, optimal):
     return ratios, bad
 
 
-def compare(seeds, queries, have_ompl, part="both", anytime_seeds=None):
+def anytime_rows(query, seeds, have_ompl):
+    """The anytime rows of one query (table lines, printed as they come) and its median-cost curves."""
+    name, o_rrt, _, start, goal = query
+    e = env(o_rrt)
+    optimal = plan(e.world, start, goal, PlannerParams(algorithm="visibility"), checker=e.checker).length
+    rows, curves = [], {}
+    for ours, theirs in ANYTIME:
+        for label, fn in ((ours, ours_anytime), (theirs and "ompl " + theirs, ompl_anytime)):
+            if label is None or (label.startswith("ompl") and not have_ompl):
+                continue
+            ratios, bad = fn(label.replace("ompl ", ""), e, start, goal, seeds, optimal)
+            meds = [float(np.median(ratios[t])) for t in BUDGETS]
+            solved = sum(math.isfinite(v) for v in ratios[max(BUDGETS)])
+            curves[(name, label)] = meds
+            rows.append(f"| {name} | {label} | " + " | ".join(f"{m:.3f}" for m in meds) +
+                        f" | {solved}/{len(seeds)} | {bad} |")
+            print(rows[-1], flush=True)
+    return rows, curves
+
+
+def compare(seeds, queries, have_ompl, part="both", anytime_seeds=None, jobs=1, anytime_queries=ANYTIME_QUERIES):
     """Print and write the comparison table(s); plot median cost/optimal against time on the maze.
     ``part`` first | anytime | both: time to first solution -> results/planners.md, anytime ->
-    results/planners_anytime.md (``anytime_seeds`` seeds, default the same)."""
+    results/planners_anytime.md (``anytime_seeds`` seeds, default the same; ``jobs`` processes)."""
     head = ["clearance 0.3 m, same checker and motion validator for both; bad = invalid paths by the "
             "independent audit.", ""]
     lines = head + [f"Time to first solution (CPU, ms), {len(seeds)} seeds per row:", "",
@@ -364,23 +385,17 @@ def compare(seeds, queries, have_ompl, part="both", anytime_seeds=None):
               "runs have a solution yet):", "",
               "| query | planner | " + " | ".join(f"{t * 1e3:.0f} ms" for t in BUDGETS) + " | solved@100ms | bad |",
               "|---|---|" + "---|" * len(BUDGETS) + "---|---|"]
-    for name, o_rrt, _, start, goal in queries:
-        if name not in ANYTIME_QUERIES:
-            continue
-        e = env(o_rrt)
-        optimal = plan(e.world, start, goal, PlannerParams(algorithm="visibility"), checker=e.checker).length
-        for ours, theirs in ANYTIME:
-            for label, fn in ((ours, ours_anytime), (theirs and "ompl " + theirs, ompl_anytime)):
-                if label is None or (label.startswith("ompl") and not have_ompl):
-                    continue
-                ratios, bad = fn(label.replace("ompl ", ""), e, start, goal, seeds, optimal)
-                meds = [float(np.median(ratios[t])) for t in BUDGETS]
-                solved = sum(math.isfinite(v) for v in ratios[max(BUDGETS)])
-                curves[(name, label)] = meds
-                lines.append(f"| {name} | {label} | " + " | ".join(f"{m:.3f}" for m in meds) +
-                             f" | {solved}/{len(seeds)} | {bad} |")
-                print(lines[-1], flush=True)
-                write_table(lines, "planners_anytime.md")
+    todo = [(q, seeds, have_ompl) for q in queries if q[0] in anytime_queries]
+    if jobs > 1:   # one process per query (forked: each measures its own CPU time); rows kept in order
+        import multiprocessing
+        with multiprocessing.get_context("fork").Pool(min(jobs, len(todo))) as pool:
+            done = pool.starmap(anytime_rows, todo)
+    else:
+        done = [anytime_rows(*t) for t in todo]
+    for rows, q_curves in done:
+        lines += rows
+        curves.update(q_curves)
+    write_table(lines, "planners_anytime.md")
     if curves:
         plot_curves(curves, os.path.join(HERE, "results", "cost_vs_time.png"))
 
@@ -426,6 +441,8 @@ def main(argv=None):
     ap.add_argument("--thesis", action="store_true", help="the thesis's RRT/PRM rows, growth and RSS instead")
     ap.add_argument("--part", choices=("first", "anytime", "both"), default="both")
     ap.add_argument("--anytime-seeds", type=int, help="seeds of the anytime part (default: --seeds)")
+    ap.add_argument("--anytime-maze", action="store_true", help="the anytime part on the maze's queries only")
+    ap.add_argument("--jobs", type=int, default=1, help="processes for the anytime part (one query each)")
     args = ap.parse_args(argv)
     n_seeds = 10 if args.quick else args.seeds
     seeds = list(range(n_seeds))
@@ -442,7 +459,8 @@ def main(argv=None):
               f"Running without the OMPL comparison.\n")
     if not args.thesis:
         compare(seeds, queries + tb3_queries, have_ompl, args.part,
-                list(range(args.anytime_seeds)) if args.anytime_seeds else None)
+                list(range(args.anytime_seeds)) if args.anytime_seeds else None, args.jobs,
+                MAZE if args.anytime_maze else ANYTIME_QUERIES)
         sys.stdout.flush()
         if have_ompl:
             os._exit(0)  # skip nanobind's leak report of the OMPL module at interpreter exit
