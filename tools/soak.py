@@ -1,11 +1,12 @@
 #!/usr/bin/python3
 """`make soak`: N goals (default 100) over the fleet in one long bringup, as a person would send them
-from rviz, to find what only a long run shows (issue 13). Starts its own master and bringup (rtf 0,
-goals none), sends each robot random free goals one after the other (seeded), and reports arrivals,
-aborts and refusals, contacts, runs with no result (stuck), and each node's RSS; exits non-zero unless
-every goal arrived with 0 contacts and no node's RSS grew 5 MB or more over the second half.
+from rviz, to find what only a long run shows (issue 13). Starts its own master and the fleet's
+bringup (rtf 0, no goals), sends each robot random free goals one after the other (seeded), and
+reports arrivals, aborts and refusals, contacts, runs with no result (stuck), and each node's RSS;
+exits non-zero unless every goal arrived with 0 contacts and no node's RSS grew 5 MB or more over
+the second half.
 
-    tools/soak.py [--goals 100] [--seed 1] [--timeout 300]   (sim seconds per goal)
+    tools/soak.py [--goals 100] [--seed 1] [--timeout 300] [--fleet params/fleet.yaml]
 """
 import argparse
 import json
@@ -17,6 +18,11 @@ import sys
 import time
 
 import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "src"))
+
+from path_planning.fleet import load_fleet  # noqa: E402
 
 
 def free_port():
@@ -30,15 +36,18 @@ def main(argv=None):
     ap.add_argument("--goals", type=int, default=100)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--timeout", type=float, default=300.0, help="sim seconds a goal may take")
+    ap.add_argument("--fleet", default=os.path.join(ROOT, "params", "fleet.yaml"), help="the fleet file")
     args = ap.parse_args(argv)
+    fleet = load_fleet(args.fleet)
     os.environ["ROS_MASTER_URI"] = f"http://127.0.0.1:{free_port()}"
     os.environ.setdefault("ROS_HOME", "/tmp/path_planning_soak")
     launch = subprocess.Popen(["roslaunch", "-p", os.environ["ROS_MASTER_URI"].rsplit(":", 1)[1],
-                               "path_planning", "bringup.launch", "rtf:=0", "goal_r1:=none", "goal_r2:=none",
+                               "path_planning", "bringup.launch", f"fleet:={os.path.abspath(args.fleet)}", "rtf:=0",
+                               *(f"goal_{r}:=none" for r in fleet.names),
                                "run_id:=soak", f"results_dir:={os.environ['ROS_HOME']}/results"],
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     try:
-        return soak(args)
+        return soak(args, fleet)
     finally:
         os.killpg(launch.pid, signal.SIGINT)
         try:
@@ -47,7 +56,7 @@ def main(argv=None):
             os.killpg(launch.pid, signal.SIGKILL)
 
 
-def soak(args):
+def soak(args, fleet):
     import xmlrpc.client
 
     import rosgraph
@@ -64,7 +73,7 @@ def soak(args):
     while not rosgraph.is_master_online() and time.time() < deadline:
         time.sleep(0.2)
     rospy.init_node("soak", anonymous=True)
-    robots = ("r1", "r2")
+    robots = tuple(fleet.names)
     results = {r: [] for r in robots}
     truth, contacts = {}, {}
     for r in robots:
@@ -74,21 +83,23 @@ def soak(args):
     rospy.Subscriber("/sim/contacts", DiagnosticArray, lambda m: contacts.update(
         {s.name: int(dict((kv.key, kv.value) for kv in s.values).get("count", 0)) for s in m.status}))
     pubs = {r: rospy.Publisher(f"/{r}/move_base_simple/goal", PoseStamped, queue_size=1, latch=True) for r in robots}
-    world, _ = build_world(None, "prueba1")
+    world, _ = build_world(fleet.world or None, fleet.obstacles)
     checker = BoxChecker(world, 0.45)           # goals well clear of walls and virtual obstacles
     rng = np.random.default_rng(args.seed)
     start = time.time()
-    while len(truth) < 2 or any(p.get_num_connections() == 0 for p in pubs.values()):
+    while len(truth) < len(robots) or any(p.get_num_connections() == 0 for p in pubs.values()):
         if time.time() - start > 120:
             print("soak: the bringup did not come up in 120 s", file=sys.stderr)
             return 2
         time.sleep(0.2)
 
+    x0, x1, y0, y1 = world.bounds
+
     def draw(r):
-        other = truth[robots[1 - robots.index(r)]]
+        others = [truth[q] for q in robots if q != r] + [active[q][0] for q in active if q != r]
         while True:
-            g = rng.uniform(-5.0, 5.0, 2)
-            if checker.point_free(*g) and np.hypot(g[0] - other[0], g[1] - other[1]) > 1.0:
+            g = rng.uniform((x0 + 1.0, y0 + 1.0), (x1 - 1.0, y1 - 1.0))
+            if checker.point_free(*g) and all(np.hypot(g[0] - o[0], g[1] - o[1]) > 1.0 for o in others):
                 return g
 
     def send(r, g):
@@ -100,7 +111,7 @@ def soak(args):
         pubs[r].publish(msg)
 
     pids = {}
-    for name in ("/sim", "/r1/planner", "/r2/planner"):
+    for name in ("/sim", *(f"/{r}/planner" for r in robots)):
         api = rosgraph.Master("/soak").lookupNode(name)
         pids[name] = xmlrpc.client.ServerProxy(api).getPid("/soak")[2]
 
