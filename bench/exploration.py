@@ -67,7 +67,7 @@ def reachable_free(world, grid, spawns, region):
     return np.isin(lab, list(keep))
 
 
-def run(name, wfile, spawns, region, robots, noise, port, out_prefix, max_time):
+def run(name, wfile, spawns, region, robots, noise, port, out_prefix, max_time, seed):
     mapname = f"{out_prefix}_{name}_{len(robots)}r_{'noise' if noise else 'truth'}"
     args = ["roslaunch", "-p", str(port), "path_planning", "mapping.launch", f"world:={wfile}", "rtf:=0",
             f"robots:=[{', '.join(robots)}]", f"map_file:={mapname}", f"max_time:={max_time}",
@@ -76,7 +76,7 @@ def run(name, wfile, spawns, region, robots, noise, port, out_prefix, max_time):
         args += [f"{r}_x:={x}", f"{r}_y:={y}"]
     if len(robots) == 1:   # the second robot stays parked out of the way, outside the map
         args += ["r2_x:=30.0", "r2_y:=30.0"]
-    args += [f"odom_noise:={noise}", "seed:=1"] if noise else ["ground_truth:=true"]
+    args += [f"odom_noise:={noise}", f"seed:={seed}"] if noise else ["ground_truth:=true"]
     env = dict(os.environ, ROS_HOME=tempfile.mkdtemp(prefix="explore_ros_"))
     t0 = time.time()
     p = subprocess.run(args, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
@@ -87,7 +87,7 @@ def run(name, wfile, spawns, region, robots, noise, port, out_prefix, max_time):
     return outcome(mapname, p.stdout, wall)
 
 
-def read_log(name, wfile, spawns, region, robots, noise, port, out_prefix, max_time):
+def read_log(name, wfile, spawns, region, robots, noise, port, out_prefix, max_time, seed):
     """The outcome of an earlier :func:`run` (same arguments), from its log."""
     mapname = f"{out_prefix}_{name}_{len(robots)}r_{'noise' if noise else 'truth'}"
     with open(mapname + ".log") as f:
@@ -107,6 +107,7 @@ def main():
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--worlds", default="mundo,turtlebot3_world", help="comma-separated: mundo, turtlebot3_world")
     p.add_argument("--noise", type=float, default=0.05, help="odom_noise of the noisy runs")
+    p.add_argument("--seed", type=int, default=1, help="the simulator's noise seed of the noisy runs")
     p.add_argument("--poses", default="truth,noise", help="comma-separated: truth (ground truth), noise (odometry noise + correction)")
     p.add_argument("--robots", default="1,2", help="comma-separated robot counts: 1, 2")
     p.add_argument("--max-time", type=float, default=1500.0, help="s of sim time per run")
@@ -128,12 +129,13 @@ def main():
                 jobs.append((name, wfile, {r: spawns[r] for r in robots}, region, robots, noise))
     os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
     with ThreadPoolExecutor(max_workers=max(1, a.parallel)) as pool:
-        futures = [pool.submit(read_log if a.no_run else run, n, w, s, rg, rb, nz, 11600 + k, a.out, a.max_time)
+        futures = [pool.submit(read_log if a.no_run else run, n, w, s, rg, rb, nz, 11600 + k, a.out, a.max_time,
+                               a.seed)
                    for k, (n, w, s, rg, rb, nz) in enumerate(jobs)]
         results = [f.result() for f in futures]
     print(f"exploration: frontiers (explore_lite rules), no routes; F1 against the true walls (1 cell), "
           f"explored = known share of the free area reachable from the spawns; noise runs: odom_noise {a.noise} "
-          f"with scan-to-map correction")
+          f"(seed {a.seed}) with scan-to-map correction")
     print(f"{'world':<17} {'robots':>6} {'poses':<16} {'sim s':>7} {'wall s':>7} {'F1':>6} {'prec':>6} "
           f"{'recall':>6} {'explored':>8} {'blacklist':>9}")
     for (name, wfile, spawns, region, robots, noise), (mapname, sim, wall, maxed, black) in zip(jobs, results):

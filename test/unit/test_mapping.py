@@ -189,6 +189,20 @@ def test_matcher_does_not_pull_a_scan_onto_the_far_face_of_a_thin_wall():
     assert abs(res.pose[1] - true[1]) < 0.05, res
 
 
+def test_estimate_follows_odometry_along_a_lone_wall():
+    # Driving 2.4 m beside one straight wall with perfect odometry: the scans cannot tell where along
+    # the wall the robot is, so the estimate must stay on the odometry (a loose prior let it slide by
+    # whole cells towards the map's discretization, 0.09 m here).
+    world = World(boxes=(Box("wall", 0.0, 0.0, 30.0, 0.15),))
+    mapper = MultiRobotMapper(MapperConfig(grid=SMALL))
+    mapper.add_robot("a")
+    for k in range(60):
+        p = (-1.5 + 0.04 * k, -1.0, 0.0)
+        est = mapper.add_scan("a", p, scan(world, p), ANGLES, R_MIN, R_MAX)
+        assert math.hypot(est[0] - p[0], est[1] - p[1]) < 0.02 and abs(est[2]) < 0.005, (k, est)
+    assert mapper.robots["a"].accepted >= 55
+
+
 def test_matcher_keeps_the_prediction_without_structure():
     g = LogOddsGrid(SMALL)
     res = CorrelativeMatcher().match(g, (0.0, 0.0, 0.0), np.full(360, np.inf), ANGLES, R_MIN, R_MAX)
