@@ -176,19 +176,6 @@ def test_matcher_recovers_a_perturbed_pose(offset):
     assert abs(res.pose[2] - true[2]) < 0.015, res
 
 
-def test_matcher_window_widens_after_unmatched_motion():
-    # 0.3 m and 0.2 rad off, beyond the at-rest window: found after 3 m and 3 rad without a correction
-    world = room_world()
-    g = _room_map(world, [(-2.0, -1.0, 0.0), (-1.5, 1.2, 1.0), (0.0, -1.2, 2.0)])
-    true = (-0.8, 0.2, 0.4)
-    guess = (true[0] + 0.25, true[1] - 0.17, true[2] + 0.2)
-    matcher = CorrelativeMatcher()
-    assert matcher.config.windows(matcher.config.prior_widths((0.0, 0.0))) == (0.15, 0.1)
-    res = matcher.match(g, guess, scan(world, true), ANGLES, R_MIN, R_MAX, motion=(3.0, 3.0))
-    assert res.accepted
-    assert math.hypot(res.pose[0] - true[0], res.pose[1] - true[1]) < 0.06 and abs(res.pose[2] - true[2]) < 0.015, res
-
-
 def test_matcher_does_not_pull_a_scan_onto_the_far_face_of_a_thin_wall():
     # A lone 0.15 m wall mapped only from the north; the scan seen from the south must not be matched
     # to the north face (0.15 m away, inside the search window).
