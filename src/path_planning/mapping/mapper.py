@@ -3,8 +3,7 @@ the pose the scan matcher gives for it.
 
 Per robot the mapper keeps its last odometry pose and its last corrected map pose. A new scan's pose
 is predicted by applying the odometry increment since the last scan to the last corrected pose, the
-matcher corrects it against the shared map (its prior and window as wide as the odometry's distance
-and turn since the last accepted match make them) (which holds both robots' walls — the thesis's
+matcher corrects it against the shared map (which holds both robots' walls — the thesis's
 multi-agent motivation, §1.4.3), and the scan is inserted there. ``map_to_odom`` is the correction
 a localization node publishes as the ``map → rX/odom`` transform (REP 105). Beams that end on
 another robot are left out, so that robots do not map each other. ROS-free.
@@ -12,7 +11,7 @@ another robot are left out, so that robots do not map each other. ROS-free.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Dict, Optional, Sequence, Tuple
+from typing import Dict, Optional, Sequence
 
 import numpy as np
 
@@ -45,7 +44,6 @@ class RobotTrack:
     pose: Optional[Pose] = None             # corrected base pose in the map
     scans: int = 0
     accepted: int = 0
-    unmatched: Tuple[float, float] = (0.0, 0.0)  # m, rad: odometry distance and turn since the last correction
     last_match: Optional[MatchResult] = None
 
 
@@ -90,11 +88,9 @@ class MultiRobotMapper:
         pose = guess
         if self.config.correct and t.scans >= self.config.min_scans_before_matching:
             step = compose(inverse(t.last_odom), odom_pose)
-            motion = (t.unmatched[0] + float(np.hypot(step[0], step[1])), t.unmatched[1] + abs(step[2]))
             result = self.matcher.match(self.grid, guess, ranges, angles, range_min, range_max, t.scan_offset,
-                                        motion=motion)
+                                        motion=(float(np.hypot(step[0], step[1])), abs(step[2])))
             t.last_match = result
-            t.unmatched = (0.0, 0.0) if result else motion
             if result:
                 pose = result.pose
                 t.accepted += 1

@@ -27,10 +27,8 @@ from path_planning.mapping.grid import LogOddsGrid, direction_bin
 class MatcherConfig:
     """Search window, likelihood and acceptance. Units in the comments."""
 
-    search_xy: float = 0.15          # m, half width of the translation window (at least)
-    search_yaw: float = 0.10         # rad, half width of the heading window (at least)
-    max_search_xy: float = 0.4       # m: the windows widen to 3 prior stds (a robot that went
-    max_search_yaw: float = 0.3      # rad: unmatched for a while) up to these
+    search_xy: float = 0.15          # m, half width of the translation window
+    search_yaw: float = 0.10         # rad, half width of the heading window
     coarse_yaw_step: float = 0.01    # rad
     fine_steps: int = 2              # refinement rounds, each halving the step
     sigma: float = 0.05              # m, width of the likelihood field
@@ -52,23 +50,15 @@ class MatcherConfig:
         for name in ("search_xy", "search_yaw", "coarse_yaw_step", "sigma", "prior_xy", "prior_yaw"):
             if not getattr(self, name) > 0:
                 raise ParamError(f"matcher parameter '{name}' must be > 0, got {getattr(self, name)!r}")
-        if self.max_search_xy < self.search_xy or self.max_search_yaw < self.search_yaw:
-            raise ParamError(f"matcher windows: max_search_xy {self.max_search_xy} / max_search_yaw "
-                             f"{self.max_search_yaw} below search_xy {self.search_xy} / search_yaw {self.search_yaw}")
         for name in ("prior_xy_per_m", "prior_yaw_per_rad", "prior_yaw_per_m"):
             if not getattr(self, name) >= 0:
                 raise ParamError(f"matcher parameter '{name}' must be >= 0, got {getattr(self, name)!r}")
 
     def prior_widths(self, motion: Sequence[float]) -> Tuple[float, float]:
-        """Prior stds (m, rad) after moving ``motion`` = (distance m, |turn| rad) since the last correction."""
+        """Prior stds (m, rad) after moving ``motion`` = (distance m, |turn| rad) since the last scan."""
         dist, turn = abs(float(motion[0])), abs(float(motion[1]))
         return (self.prior_xy + self.prior_xy_per_m * dist,
                 self.prior_yaw + self.prior_yaw_per_rad * turn + self.prior_yaw_per_m * dist)
-
-    def windows(self, prior: Tuple[float, float]) -> Tuple[float, float]:
-        """Search half widths (m, rad) for prior stds ``prior``: 3 stds, within [search_*, max_search_*]."""
-        return (min(max(self.search_xy, 3.0 * prior[0]), self.max_search_xy),
-                min(max(self.search_yaw, 3.0 * prior[1]), self.max_search_yaw))
         if not 0 < self.p_random < 1:
             raise ParamError(f"matcher parameter 'p_random' must be in (0, 1), got {self.p_random!r}")
 
@@ -93,7 +83,6 @@ class _Window:
 
     field: np.ndarray
     prior: Tuple[float, float]  # m, rad: stds of the motion prior
-    search_yaw: float        # rad, heading window half width
     origin: np.ndarray       # m, world position of field cell (0, 0)'s corner
     res: float               # m per cell
     n_xy: int                # translation window half width, cells
@@ -120,8 +109,7 @@ class CorrelativeMatcher:
               scan_offset: Sequence[float] = (0.0, 0.0, 0.0),
               motion: Sequence[float] = (0.0, 0.0)) -> MatchResult:
         """Correct the base pose ``guess`` (x, y, yaw); the scanner sits at ``scan_offset`` on the base;
-        ``motion`` (m, rad) is the odometry's distance and turn since the last correction (the prior's
-        and the search window's widths).
+        ``motion`` (m, rad) is the odometry's distance and turn since the last scan (the prior's width).
 
         End points → likelihood window around them → coarse search (every heading, integer cell
         shifts) → bilinear refinement → accepted if enough end points lie near the map."""
@@ -164,12 +152,11 @@ class CorrelativeMatcher:
         the map there is still empty."""
         cfg = self.config
         res = grid.spec.resolution
-        search_xy, search_yaw = cfg.windows(prior)
-        n_xy = int(math.ceil(search_xy / res))
+        n_xy = int(math.ceil(cfg.search_xy / res))
         pad = 2 * n_xy + 2
         c, s = math.cos(guess[2]), math.sin(guess[2])
         wx, wy = guess[0] + c * px - s * py, guess[1] + s * px + c * py
-        margin = search_xy + 3 * cfg.sigma + 2 * res
+        margin = cfg.search_xy + 3 * cfg.sigma + 2 * res
         field, (i0, j0) = grid.likelihood_window((wx.min() - margin, wy.min() - margin),
                                                  (wx.max() + margin, wy.max() + margin), cfg.sigma, cfg.p_random)
         floor = math.log(cfg.p_random)
@@ -177,7 +164,7 @@ class CorrelativeMatcher:
             return None
         field = np.pad(field, ((0, 0), (pad, pad), (pad, pad)), constant_values=floor)
         origin = np.array(grid.spec.origin) + res * (np.array([i0, j0]) - pad)
-        return _Window(field, prior, search_yaw, origin, res, n_xy, px, py, sector)
+        return _Window(field, prior, origin, res, n_xy, px, py, sector)
 
     @staticmethod
     def _log_prior(win: "_Window", dx, dy, dyaw):
@@ -190,7 +177,7 @@ class CorrelativeMatcher:
         cfg = self.config
         _, hp, wp = win.field.shape
         n_xy = win.n_xy
-        n_yaw = int(math.ceil(win.search_yaw / cfg.coarse_yaw_step))
+        n_yaw = int(math.ceil(cfg.search_yaw / cfg.coarse_yaw_step))
         dyaw = cfg.coarse_yaw_step * np.arange(-n_yaw, n_yaw + 1)
         u, v = win.to_field(np.full(dyaw.shape, guess[0]), np.full(dyaw.shape, guess[1]), guess[2] + dyaw)
         iu = np.clip(np.rint(u).astype(np.int64), n_xy, wp - 1 - n_xy)
