@@ -11,7 +11,8 @@ behind the same validity checker and motion validator (one solve per CPU-time bu
 PlannerTerminationCondition on process time; PRMstar on its own wall-time solve(t), its roadmap thread
 cannot call Python). OMPL 2.0.1's Python wheel has no LazyPRM nor AnytimePathShortening, so lazy_prm
 and aps run alone. Every path is re-checked by the independent
-audit. Writes ``bench/results/planners.md``, ``planners_anytime.md`` and ``cost_vs_time.png``.
+audit. Writes ``bench/results/planners.md``, ``planners_anytime.md`` and ``cost_vs_time.png`` (with
+``--anytime-tb3``: ``planners_anytime_tb3.md``, ``cost_vs_time_tb3.png``).
 
 Thesis rows (``--thesis``):
 
@@ -25,7 +26,7 @@ against iterations on a query with no path (feasibility precheck off), and the p
 ``plan`` process.
 
 Usage: bench/planners.py [--seeds 50] [--quick] [--no-ompl] [--thesis] [--part first|anytime|both]
-                         [--anytime-maze] [--jobs N]
+                         [--anytime-maze | --anytime-tb3] [--jobs N]
 """
 from __future__ import annotations
 
@@ -80,7 +81,8 @@ TB3_QUERIES = [
     ("tb3_house/a", "tb3:turtlebot3_house", None, (-6.5, -3.0), (6.3, -4.5)),     # room to room
     ("tb3_house/b", "tb3:turtlebot3_house", None, (-3.0, -2.0), (1.2, 2.5)),
 ]
-ANYTIME_QUERIES = MAZE + ("tb3_world/a", "tb3_world/b")   # --anytime-maze: the maze's only
+TB3_ANYTIME = ("tb3_world/a", "tb3_world/b")
+ANYTIME_QUERIES = MAZE + TB3_ANYTIME   # --anytime-maze, --anytime-tb3: one of the two
 
 
 class Env:
@@ -358,10 +360,11 @@ def anytime_rows(query, seeds, have_ompl):
     return rows, curves
 
 
-def compare(seeds, queries, have_ompl, part="both", anytime_seeds=None, jobs=1, anytime_queries=ANYTIME_QUERIES):
+def compare(seeds, queries, have_ompl, part="both", anytime_seeds=None, jobs=1, anytime_queries=ANYTIME_QUERIES,
+            suffix=""):
     """Print and write the comparison table(s); plot median cost/optimal against time on the maze.
     ``part`` first | anytime | both: time to first solution -> results/planners.md, anytime ->
-    results/planners_anytime.md (``anytime_seeds`` seeds, default the same; ``jobs`` processes)."""
+    results/planners_anytime<suffix>.md (``anytime_seeds`` seeds, default the same; ``jobs`` processes)."""
     head = ["clearance 0.3 m, same checker and motion validator for both; bad = invalid paths by the "
             "independent audit.", ""]
     lines = head + [f"Time to first solution (CPU, ms), {len(seeds)} seeds per row:", "",
@@ -395,9 +398,9 @@ def compare(seeds, queries, have_ompl, part="both", anytime_seeds=None, jobs=1, 
     for rows, q_curves in done:
         lines += rows
         curves.update(q_curves)
-    write_table(lines, "planners_anytime.md")
+    write_table(lines, f"planners_anytime{suffix}.md")
     if curves:
-        plot_curves(curves, os.path.join(HERE, "results", "cost_vs_time.png"))
+        plot_curves(curves, os.path.join(HERE, "results", f"cost_vs_time{suffix}.png"))
 
 
 def write_table(lines, name):
@@ -442,6 +445,8 @@ def main(argv=None):
     ap.add_argument("--part", choices=("first", "anytime", "both"), default="both")
     ap.add_argument("--anytime-seeds", type=int, help="seeds of the anytime part (default: --seeds)")
     ap.add_argument("--anytime-maze", action="store_true", help="the anytime part on the maze's queries only")
+    ap.add_argument("--anytime-tb3", action="store_true",
+                    help="the anytime part on turtlebot3_world only (-> planners_anytime_tb3.md, cost_vs_time_tb3.png)")
     ap.add_argument("--jobs", type=int, default=1, help="processes for the anytime part (one query each)")
     args = ap.parse_args(argv)
     n_seeds = 10 if args.quick else args.seeds
@@ -460,7 +465,8 @@ def main(argv=None):
     if not args.thesis:
         compare(seeds, queries + tb3_queries, have_ompl, args.part,
                 list(range(args.anytime_seeds)) if args.anytime_seeds else None, args.jobs,
-                MAZE if args.anytime_maze else ANYTIME_QUERIES)
+                MAZE if args.anytime_maze else TB3_ANYTIME if args.anytime_tb3 else ANYTIME_QUERIES,
+                "_tb3" if args.anytime_tb3 else "")
         sys.stdout.flush()
         if have_ompl:
             os._exit(0)  # skip nanobind's leak report of the OMPL module at interpreter exit
