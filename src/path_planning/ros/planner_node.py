@@ -65,7 +65,9 @@ TF_STALE = 3.0   # s of sim time: an older transform is stale (its publisher sto
 class PlannerNode:
     def __init__(self):
         ns = rospy.get_namespace().strip("/")
-        self.robot = rospy.get_param("~robot", ns or "r1")
+        self.robot = rospy.get_param("~robot", ns)
+        if not self.robot:
+            raise ParamError("planner: no robot name: run the node in the robot's namespace (ns=\"r1\") or set ~robot")
         self.frame = rospy.get_param("~frame_id", "map")
         self._check_keys()
         self.robots: List[str] = fleet_robots(self.robot)
