@@ -11,9 +11,6 @@ the second half.
 import argparse
 import json
 import os
-import signal
-import socket
-import subprocess
 import sys
 import time
 
@@ -22,13 +19,8 @@ import numpy as np
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, "src"))
 
+from launched import free_port, launched  # noqa: E402  (tools/launched.py)
 from path_planning.fleet import load_fleet  # noqa: E402
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def main(argv=None):
@@ -41,19 +33,11 @@ def main(argv=None):
     fleet = load_fleet(args.fleet)
     os.environ["ROS_MASTER_URI"] = f"http://127.0.0.1:{free_port()}"
     os.environ.setdefault("ROS_HOME", "/tmp/path_planning_soak")
-    launch = subprocess.Popen(["roslaunch", "-p", os.environ["ROS_MASTER_URI"].rsplit(":", 1)[1],
-                               "path_planning", "bringup.launch", f"fleet:={os.path.abspath(args.fleet)}", "rtf:=0",
-                               *(f"goal_{r}:=none" for r in fleet.names),
-                               "run_id:=soak", f"results_dir:={os.environ['ROS_HOME']}/results"],
-                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
-    try:
+    cmd = ["roslaunch", "-p", os.environ["ROS_MASTER_URI"].rsplit(":", 1)[1], "path_planning", "bringup.launch",
+           f"fleet:={os.path.abspath(args.fleet)}", "rtf:=0", *(f"goal_{r}:=none" for r in fleet.names),
+           "run_id:=soak", f"results_dir:={os.environ['ROS_HOME']}/results"]
+    with launched(cmd, grace=30.0):
         return soak(args, fleet)
-    finally:
-        os.killpg(launch.pid, signal.SIGINT)
-        try:
-            launch.wait(30)
-        except subprocess.TimeoutExpired:
-            os.killpg(launch.pid, signal.SIGKILL)
 
 
 def soak(args, fleet):
