@@ -23,6 +23,7 @@ from path_planning.mapping.exploration import (DEFAULT_ROUTES, GrowthMonitor, Wa
 from path_planning.ros.fleet_peers import fleet_names
 from path_planning.ros.map_msgs import from_msg
 from path_planning.ros.conversions import pose2d_of
+from path_planning.ros.faults import init_node
 
 
 class ExplorerNode:
@@ -101,7 +102,7 @@ def save_map_file(grid, map_file: str, who: str) -> bool:
 
 
 def main(argv=None):
-    rospy.init_node("explorer")
+    init_node("explorer")
     try:
         ExplorerNode()
     except PathPlanningError as exc:

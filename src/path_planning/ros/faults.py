@@ -4,9 +4,13 @@
 says so in the log, once when /clock stops for ``timeout`` s of wall time, every 30 s while it stays
 stopped, and once when it comes back; ``on_stop`` runs when it stops (the planner holds its robot).
 A jump back is reported by :meth:`jumped_back`, called from the node's loop with each tick's time.
+``init_node`` makes sure a node that was told to shut down does exit.
 """
 from __future__ import annotations
 
+import faulthandler
+import os
+import sys
 import threading
 import time
 from typing import Callable
@@ -60,3 +64,23 @@ def revive_timer(owner, attr: str, what: str) -> None:
     if isinstance(timer, rospy.Timer) and not timer.is_alive():
         setattr(owner, attr, rospy.Timer(timer._period, timer._callback, reset=True))
         rospy.logwarn("%s: restarted after the jump back in time", what)
+
+
+EXIT_GRACE = 10.0   # s of wall time; roslaunch escalates to SIGTERM after 15
+
+
+def init_node(name: str, **kw) -> None:
+    """``rospy.init_node``, and a node that still runs ``EXIT_GRACE`` s after its shutdown began
+    writes every thread's stack to stderr (its log) and exits with status 1. rospy's subscriber
+    threads are not daemons: one blocked on the socket of a peer that hangs likewise keeps the
+    process alive for ever, holding its launcher's pipes and a core if it is the simulator."""
+    rospy.init_node(name, **kw)
+    rospy.on_shutdown(lambda: threading.Thread(target=_exit_later, name="exit-guard", daemon=True).start())
+
+
+def _exit_later() -> None:
+    time.sleep(EXIT_GRACE)
+    sys.stderr.write(f"{rospy.get_name()}: still running {EXIT_GRACE:g} s after shutdown began; its threads:\n")
+    faulthandler.dump_traceback(file=sys.stderr, all_threads=True)
+    sys.stderr.flush()
+    os._exit(1)

@@ -37,6 +37,7 @@ from path_planning.mapping.frontiers import FrontierMap, FrontierParams, assign,
 from path_planning.ros.explorer_node import save_map_file
 from path_planning.ros.fleet_peers import fleet_names
 from path_planning.ros.map_msgs import from_msg
+from path_planning.ros.faults import init_node
 
 NODE_KEYS = {"robots", "map_topic", "map_file", "planner_frequency", "progress_timeout", "max_time", "frame_id"}
 FRONTIER_KEYS = {f.name for f in fields(FrontierParams)}
@@ -224,7 +225,7 @@ class FrontierExplorerNode:
 
 
 def main(argv=None):
-    rospy.init_node("explorer")
+    init_node("explorer")
     try:
         FrontierExplorerNode()
     except (PathPlanningError, TypeError) as exc:   # TypeError: a parameter of the wrong type

@@ -13,6 +13,7 @@ from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 
 from path_planning.mapio import MapError, save_map
 from path_planning.ros.map_msgs import from_msg
+from path_planning.ros.faults import init_node
 
 
 def parse_args(argv):
@@ -59,7 +60,7 @@ class MapSaverNode:
 
 def main(argv=None):
     args = parse_args(rospy.myargv(argv if argv is not None else sys.argv)[1:])
-    rospy.init_node("map_saver", anonymous=True)
+    init_node("map_saver", anonymous=True)
     node = MapSaverNode(args.mapname, args.occ, args.free)
     rospy.spin()
     sys.exit(1 if node.error or not node.saved else 0)

@@ -18,6 +18,7 @@ from path_planning.errors import EXIT_INPUT, PathPlanningError, UsageError, repo
 from path_planning.mapio import grid_from_world, load_map
 from path_planning.world import load_world
 from path_planning.ros.map_msgs import metadata, to_msg
+from path_planning.ros.faults import init_node
 
 USAGE = ("usage: map_server <map.yaml> | map_server --world <file.world> [--resolution M]\n"
          "  (a world is rasterized over its bounds: a cell is occupied when its centre is inside a footprint\n"
@@ -68,6 +69,6 @@ def main(argv=None):
         grid = world_grid(args[1], _resolution(args[3]) if len(args) == 4 else 0.05) if world_mode else load_map(args[0])
     except PathPlanningError as exc:
         sys.exit(report("map_server", exc))
-    rospy.init_node("map_server")
+    init_node("map_server")
     MapServerNode(grid)
     rospy.spin()

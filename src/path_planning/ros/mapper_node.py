@@ -28,6 +28,7 @@ from path_planning.mapping.mapper import MapperConfig, MultiRobotMapper
 from path_planning.ros.conversions import pose2d_of, set_yaw
 from path_planning.ros.fleet_peers import fleet_names
 from path_planning.ros.map_msgs import metadata, to_msg
+from path_planning.ros.faults import init_node
 
 
 class MapperNode:
@@ -124,7 +125,7 @@ class MapperNode:
 
 
 def main(argv=None):
-    rospy.init_node("mapper")
+    init_node("mapper")
     try:
         MapperNode()
     except PathPlanningError as exc:

@@ -16,6 +16,7 @@ from std_msgs.msg import String
 from path_planning.errors import ParamError, PathPlanningError, report
 from path_planning.metrics import RunRecord, write_json
 from path_planning.ros.fleet_peers import fleet_names
+from path_planning.ros.faults import init_node
 
 
 class MonitorNode:
@@ -62,7 +63,7 @@ class MonitorNode:
 
 
 def main():
-    rospy.init_node("monitor")
+    init_node("monitor")
     if not rospy.has_param("~output"):
         sys.exit(report("monitor", ParamError("~output (the JSON file to write) is required"), rospy.logfatal))
     try:

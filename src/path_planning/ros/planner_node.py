@@ -42,7 +42,7 @@ from path_planning.planners import registry
 from path_planning.planners.result import PlanResult
 from path_planning.ros import markers as mk
 from path_planning.ros.conversions import path_msg, pose2d_of
-from path_planning.ros.faults import TimeGuard, revive_timer
+from path_planning.ros.faults import TimeGuard, init_node, revive_timer
 from path_planning.ros.fleet_peers import FleetPeers, fleet_robots
 from path_planning.ros.map_source import MapSource
 from path_planning.ros.move_base_server import MoveBaseServer
@@ -443,7 +443,7 @@ class PlannerNode:
 
 
 def main():
-    rospy.init_node("planner")
+    init_node("planner")
     try:
         node = PlannerNode()
     except PathPlanningError as exc:

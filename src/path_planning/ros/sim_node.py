@@ -18,6 +18,7 @@ without one) and ``/rX/initialpose`` (rviz's 2D Pose Estimate teleports the robo
 layers do; service ``~add_box`` (path_planning/AddBox, for tests, scripts and the menu) drops one and
 answers with its name or why not, then publishes the point on ``/clicked_point`` for the planners. Contacts: ``~contacts``
 (diagnostic_msgs/DiagnosticArray, latched, one status per robot with its running count).
+At ``rtf`` 0 the loop runs in lockstep with the robots' controllers (``sim/lockstep.py``).
 """
 from __future__ import annotations
 
@@ -45,6 +46,8 @@ except ImportError as exc:   # a checkout newer than its build
     raise ImportError(f"{exc}: the package's services are not built; run `make setup` (the catkin build "
                       "generates them) and source env.sh again") from exc
 from path_planning.ros.conversions import set_yaw, yaw_of
+from path_planning.ros.faults import init_node
+from path_planning.sim.lockstep import Lockstep
 from path_planning.sim.params import SimParams, resolve_paths, robots_to_list
 from path_planning.sim.robot import LEFT_JOINT, RIGHT_JOINT, LinkFrame, Pose2D, read_frames
 from path_planning.world import load_world
@@ -148,7 +151,10 @@ class SimNode:
     def __init__(self, params: SimParams, sim):
         self.params = params
         self.sim = sim
-        self._lock = threading.Lock()
+        self._lock = threading.Condition()
+        # at rtf 0, hold the simulation for driven robots' next commands (sim/lockstep.py)
+        self.lockstep = (Lockstep(sim.robot_names, params.lockstep_lag)
+                         if params.rtf == 0 and params.lockstep_lag > 0 else None)
         self._commands: Dict[str, Tuple[float, float]] = {}
         self._requests: "collections.deque" = collections.deque()  # append/popleft are thread-safe
         sync = params.sync_publish
@@ -163,8 +169,9 @@ class SimNode:
         self.tf_static_pub.publish(TFMessage([_transform(n, link, rospy.Time.from_sec(sim.time))
                                               for n in sim.robot_names for link in frames.fixed]))
         self.clock_every = max(1, int(round(1.0 / (params.clock_rate * sim.period))))
+        self._cmd_subs = {n: rospy.Subscriber(f"/{n}/cmd_vel", Twist, self._on_cmd_vel, callback_args=n,
+                                              queue_size=1) for n in sim.robot_names}
         for n in sim.robot_names:
-            rospy.Subscriber(f"/{n}/cmd_vel", Twist, self._on_cmd_vel, callback_args=n, queue_size=1)
             rospy.Subscriber(f"/{n}/initialpose", PoseWithCovarianceStamped, self._on_initialpose,
                              callback_args=n, queue_size=1)
         rospy.Subscriber("/clicked_point", PointStamped, self._on_clicked, queue_size=10)
@@ -174,10 +181,12 @@ class SimNode:
         self._clock = Clock()
         self.steps = 0
         self._publish_contacts(None, 0.0)
-        rospy.loginfo("sim: %d robot(s) %s in %s (%d walls), rtf %s, physics %.0f Hz, odom %.0f Hz, "
+        rospy.loginfo("sim: %d robot(s) %s in %s (%d walls), rtf %s%s, physics %.0f Hz, odom %.0f Hz, "
                       "lidar %.0f Hz, /clock %.0f Hz (%s publishing); map -> rX/odom is perfect localization",
                       len(sim.robot_names), robots_to_list(params.robots), sim.world.source,
-                      len(sim.world.walls), params.rtf or "max", params.physics_rate, params.odom_rate,
+                      len(sim.world.walls), params.rtf or "max",
+                      f" (lockstep: a driven robot holds it {params.lockstep_lag:g} s after its last cmd_vel)"
+                      if self.lockstep else "", params.physics_rate, params.odom_rate,
                       params.lidar_rate, 1.0 / (self.clock_every * sim.period), "synchronous" if sync else "queued")
 
     # --- callbacks (other threads): hand data over -------------------------------------------
@@ -185,6 +194,9 @@ class SimNode:
     def _on_cmd_vel(self, msg: Twist, name: str) -> None:
         with self._lock:
             self._commands[name] = (msg.linear.x, msg.angular.z)
+            if self.lockstep is not None:
+                self.lockstep.command(name, self.sim.time, msg.linear.x, msg.angular.z)
+                self._lock.notify()
 
     def _on_initialpose(self, msg: PoseWithCovarianceStamped, name: str) -> None:
         frame = msg.header.frame_id.lstrip("/")
@@ -253,6 +265,8 @@ class SimNode:
                 self.sim.reset()
                 with self._lock:
                     self._commands.clear()
+                    for n in self.sim.robot_names if self.lockstep else ():
+                        self.lockstep.release(n)
                 self._publish_contacts(None, self.sim.time)
                 rospy.loginfo("sim: reset, every robot back at its spawn pose")
                 done.set()
@@ -270,20 +284,50 @@ class SimNode:
             state = self.sim.step(commands)
             self.steps += 1
             self.publish(state)
-            if p.rtf > 0:
+            if self.lockstep is not None:
+                self._hold(state.time)
+            elif p.rtf > 0:
                 ahead = (wall0 + (state.time - sim0) / p.rtf) - time.perf_counter()
                 if ahead > 0:
                     time.sleep(ahead)
                 elif ahead < -0.2:  # cannot keep up: run as fast as possible, do not burst later
                     wall0, sim0 = time.perf_counter(), state.time
 
+    def _hold(self, t: float) -> None:
+        """Lockstep: wait until no driven robot's command is overdue at sim time ``t`` (the clock has
+        told its controller that ``t`` came), its controller left, or the wait timed out."""
+        with self._lock:
+            late = self.lockstep.late(t)
+        if not late:
+            return
+        self._publish_clock(t)
+        deadline = time.monotonic() + self.params.lockstep_timeout
+        while late and not rospy.is_shutdown() and not self._requests:
+            for n in late:
+                if self._cmd_subs[n].get_num_connections() == 0:
+                    with self._lock:
+                        self.lockstep.release(n)
+            left = deadline - time.monotonic()
+            with self._lock:
+                if left <= 0:
+                    for n in self.lockstep.late(t):
+                        rospy.loginfo("sim: %s", self.lockstep.timed_out(n))
+                self._lock.wait(min(max(left, 0.0), 0.05))
+                late = self.lockstep.late(t)
+
+    def _publish_clock(self, t: float):
+        """Publish /clock at ``t`` unless it already says so; the stamp."""
+        stamp = rospy.Time.from_sec(t)
+        if self._clock.clock != stamp:
+            self._clock.clock = stamp
+            self.clock_pub.publish(self._clock)
+        return stamp
+
     def publish(self, state) -> None:
         t = state.time
         stamp = None
         if state.odom_tick or state.scan_tick or self.steps % self.clock_every == 0 or self.steps == 1:
-            stamp = rospy.Time.from_sec(t)
-            self._clock.clock = stamp  # first at one control period: never time 0
-            self.clock_pub.publish(self._clock)
+            stamp = self._publish_clock(t)  # first at one control period: never time 0
         if state.odom_tick:
             for r in state.robots:
                 self._publish_odom(r, stamp)
@@ -354,7 +398,7 @@ class SimNode:
 
 
 def main(argv=None) -> None:
-    rospy.init_node("sim", argv=argv)
+    init_node("sim", argv=argv)
     try:
         params = read_params()
         from path_planning.sim.simulator import Simulator  # pybullet loads here

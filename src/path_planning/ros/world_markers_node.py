@@ -12,6 +12,7 @@ from visualization_msgs.msg import MarkerArray
 from path_planning.ros.markers import marker_array, world_markers
 from path_planning.errors import PathPlanningError, report
 from path_planning.world import build_world, parse_bounds
+from path_planning.ros.faults import init_node
 
 
 class WorldMarkersNode:
@@ -32,7 +33,7 @@ class WorldMarkersNode:
 
 
 def main(argv=None):
-    rospy.init_node("world_markers")
+    init_node("world_markers")
     try:
         WorldMarkersNode()
     except PathPlanningError as exc:

@@ -37,6 +37,10 @@ class SimParams:
     robots: Tuple[RobotSpec, ...] = DEFAULT_ROBOTS
     seed: int = 0                         # seeds the sensor and odometry noise
     rtf: float = 1.0                      # real-time factor the node paces to; 0 = as fast as possible
+                                          #   (in lockstep with the robots' controllers)
+    lockstep_lag: float = 0.06            # s of sim time: at rtf 0, a driven robot holds the simulation this
+                                          #   long after its last cmd_vel until the next (sim/lockstep.py); 0: off
+    lockstep_timeout: float = 2.0         # s of wall time: a hold longer than this doubles that robot's lag
     gui: bool = False                     # open the pybullet window instead of DIRECT mode
     physics_rate: float = 240.0           # Hz, physics steps per simulated second
     solver_iterations: int = 20           # pybullet constraint solver iterations per step
@@ -70,11 +74,11 @@ class SimParams:
     def __post_init__(self):
         for name in ("physics_rate", "odom_rate", "lidar_rate", "step_rate", "clock_rate", "lidar_range_min",
                      "lidar_range_max", "max_linear", "max_angular", "cmd_timeout", "wheel_torque",
-                     "wheel_acceleration"):
+                     "wheel_acceleration", "lockstep_timeout"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0):
                 raise ParamError(f"parameter '{name}' must be a positive number, got {v!r}")
-        for name in ("rtf", "lidar_noise", "odom_noise", "wheel_friction"):
+        for name in ("rtf", "lidar_noise", "odom_noise", "wheel_friction", "lockstep_lag"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0):
                 raise ParamError(f"parameter '{name}' must be a number >= 0, got {v!r}")

@@ -1,0 +1,58 @@
+"""Lockstep at rtf 0: the simulator runs as fast as its robots' controllers, not faster.
+
+Unthrottled, the simulator outruns a controller that ticks at 20 Hz of sim time: on an idle host
+its commands land a few tenths of a simulated second late, the robot overshoots its stops, and the
+run depends on how fast the host is. So a robot that is being driven (its last ``cmd_vel`` was not
+zero) holds the simulation once ``lag`` s of sim time have passed since that command, until the
+next one arrives. A robot at rest, or whose controller went away, holds nothing.
+
+No controller rate is configured here: a controller slower than ``lag`` makes the wait time out
+(``timeout`` s of wall time), which doubles that robot's lag (up to ``max_lag``, then it holds nothing)
+and says so; the lag is back to ``lag`` once the robot is told to stop. ROS-free:
+the simulator node calls ``command`` from its callbacks and ``late`` / ``timed_out`` from its loop.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Dict, List
+
+
+@dataclass
+class _Robot:
+    last: float = 0.0       # sim time of the last command
+    moving: bool = False    # the last command was not zero
+    lag: float = 0.0
+
+
+class Lockstep:
+    def __init__(self, names, lag: float, max_lag: float = 1.0):
+        self.base_lag, self.max_lag = lag, max(max_lag, lag)
+        self._robots: Dict[str, _Robot] = {n: _Robot(lag=lag) for n in names}
+
+    def command(self, name: str, t: float, v: float, w: float) -> None:
+        """``name``'s controller sent (v, w) when the simulation was at ``t``."""
+        r = self._robots[name]
+        r.last, r.moving = t, (v != 0.0 or w != 0.0)
+        if not r.moving:
+            r.lag = self.base_lag
+
+    def release(self, name: str) -> None:
+        """Hold nothing for ``name`` until its next command (its controller disconnected)."""
+        self._robots[name].moving = False
+
+    def late(self, t: float) -> List[str]:
+        """The driven robots whose next command is due at sim time ``t``."""
+        return [n for n, r in self._robots.items() if r.moving and t - r.last >= r.lag - 1e-9]
+
+    def timed_out(self, name: str) -> str:
+        """The wait for ``name`` timed out: lengthen its lag, or stop holding for it; what happened."""
+        r = self._robots[name]
+        if r.lag < self.max_lag:
+            r.lag = min(2.0 * r.lag, self.max_lag)
+            return f"{name}: no cmd_vel within {r.lag / 2:.3f} s of sim time: its lockstep lag is now {r.lag:.3f} s"
+        r.moving = False
+        return (f"{name}: no cmd_vel within {r.lag:.3f} s of sim time while driving: the simulator runs on "
+                f"without it until its next command")
+
+    def lag(self, name: str) -> float:
+        return self._robots[name].lag
