@@ -4,7 +4,9 @@ rtf:=0) once as the host is, once with two CPU-burning processes beside it. Prin
 arrival, contacts and driven distance for both runs, and whether they agree (same arrivals and
 contact counts, driven distances within 5 %).
 
-    source env.sh && python3 bench/determinism.py [--fleet params/fleet.yaml] [--burners 2]
+    source env.sh && python3 bench/determinism.py [--fleet params/fleet.yaml] [--burners 2] [ARG:=VALUE ...]
+
+ARG:=VALUE pairs go to the fleet's launch (e.g. lockstep:=false, to see rtf 0 without lockstep).
 """
 from __future__ import annotations
 
@@ -34,16 +36,17 @@ for r in robots: rospy.Subscriber('/%s/planner/result' % r, String, on, callback
 deadline = time.time() + float(sys.argv[1])
 while time.time() < deadline and not all(res.get(r, {}).get('arrived') for r in robots): time.sleep(0.2)
 time.sleep(1.0)
-print(json.dumps({r: {k: res.get(r, {}).get(k) for k in ('arrived', 'contacts', 'driven_distance', 'drive_time_s')}
+print(json.dumps({r: {k: res.get(r, {}).get(k) for k in ('arrived', 'contacts', 'driven_distance', 'drive_time_s', 'goal_error')}
                   for r in robots}))
 """
 
 
-def run(fleet: str, burners: int, timeout: float) -> dict:
+def run(fleet: str, burners: int, timeout: float, args=()) -> dict:
     burn = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(burners)]
     with tempfile.TemporaryDirectory() as tmp:
         env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{free_port()}", ROS_HOME=tmp)
-        launch = subprocess.Popen(["rosrun", "path_planning", "fleet", fleet, "rtf:=0", f"results_dir:={tmp}"], env=env,
+        launch = subprocess.Popen(["rosrun", "path_planning", "fleet", fleet, "rtf:=0", f"results_dir:={tmp}", *args],
+                                  env=env,
                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
         try:
             out = subprocess.run([sys.executable, "-c", COLLECT, str(timeout)], env=env, capture_output=True,
@@ -64,13 +67,15 @@ def main(argv=None):
     ap.add_argument("--fleet", default=os.path.join(os.path.dirname(HERE), "params", "fleet.yaml"))
     ap.add_argument("--burners", type=int, default=2)
     ap.add_argument("--timeout", type=float, default=600.0, help="wall s per run")
+    ap.add_argument("args", nargs="*", metavar="ARG:=VALUE", help="launch args of the fleet")
     a = ap.parse_args(argv)
-    runs = {"as is": run(a.fleet, 0, a.timeout), f"{a.burners} burners": run(a.fleet, a.burners, a.timeout)}
-    print("run        | robot | arrived | contacts | driven m | driving s (sim)")
+    runs = {"as is": run(a.fleet, 0, a.timeout, a.args),
+            f"{a.burners} burners": run(a.fleet, a.burners, a.timeout, a.args)}
+    print("run        | robot | arrived | contacts | driven m | driving s (sim) | goal error m")
     for name, res in runs.items():
         for r, d in res.items():
             print(f"{name:<10} | {r:<5} | {d['arrived']!s:<7} | {d['contacts']!s:>8} | {d['driven_distance'] or 0:8.2f} | "
-                  f"{d['drive_time_s'] or 0:.1f}")
+                  f"{d['drive_time_s'] or 0:15.1f} | {d['goal_error'] or 0:.3f}")
     a_, b_ = runs.values()
     same = all(a_[r]["arrived"] == b_[r]["arrived"] and a_[r]["contacts"] == b_[r]["contacts"] == 0 and
                abs((a_[r]["driven_distance"] or 0) - (b_[r]["driven_distance"] or 0)) <= 0.05 * (a_[r]["driven_distance"] or 1)

@@ -9,5 +9,6 @@ w_max: 2.84              # rad/s
 v_ref: 0.2               # m/s  carrot speed along the path
 waypoint_tolerance: 0.1  # m    the carrot waits while the offset point lags this far (thesis: next waypoint at 0.1 m)
 goal_tolerance: 0.05     # m    arrived when the wheel axis is this close to the goal
+decel: 0.25              # m/s^2 the carrot brakes to the goal (the robot does not overrun it when it stops)
 turn_in_place: 1.2       # rad  heading error beyond which the robot turns on the spot
 rate: 20.0               # Hz   control rate, sim time

@@ -11,7 +11,9 @@ saturated to the Burger's limits (0.22 m/s, 2.84 rad/s), the wheel speeds' limit
 P_d is a carrot that moves along the path at the reference speed, ``l`` ahead (in arc length) of
 where the wheel axis should be, so the robot's centre, not P, follows the path and stops on the
 goal. The carrot waits while P lags more than ``waypoint_tolerance`` behind it (the thesis's "next
-waypoint at 0.1 m", in continuous form): at a corner the robot turns before it moves on.
+waypoint at 0.1 m", in continuous form): at a corner the robot turns before it moves on. Near the
+end the carrot brakes at ``decel`` (down to ``FINAL_SPEED``), so that the robot reaches the goal
+slowly instead of at full speed and does not overrun it once it is told to stop.
 
 The thesis used l = 0.5 m. That is long for a 0.14 m robot: at a corner the wheel axis cuts the
 corner by up to l, into the 0.3 m clearance. ``params/controller.yaml`` therefore defaults to
@@ -30,6 +32,7 @@ from path_planning.errors import ParamError
 from path_planning.geometry import point_to_polyline, wrap_angle
 V_MAX = 0.22   # m/s, TurtleBot3 Burger (thesis Table 1.1)
 W_MAX = 2.84   # rad/s
+FINAL_SPEED = 0.03   # m/s: the carrot's speed floor as it brakes to the goal (it must get there)
 
 
 @dataclass(frozen=True)
@@ -43,6 +46,7 @@ class ControllerParams:
     v_ref: float = 0.2               # m/s, carrot speed along the path
     waypoint_tolerance: float = 0.1  # m, the carrot waits while P lags this far behind it
     goal_tolerance: float = 0.05     # m, arrived when the wheel axis is this close to the goal
+    decel: float = 0.25              # m/s^2, the carrot's braking to the goal
     turn_in_place: float = 1.2       # rad, heading error beyond which the robot turns on the spot
     rate: float = 20.0               # Hz, control rate (sim time)
 
@@ -133,6 +137,7 @@ class PathFollower:
         carrot, tangent = self.path.at(self.s + p.offset_l)
         lag = float(np.linalg.norm(carrot - P))
         speed = p.v_ref * min(max(float(speed_scale), 0.0), 1.0)
+        speed = min(speed, max(math.sqrt(2.0 * p.decel * max(self.path.length - self.s, 0.0)), FINAL_SPEED))
         vel = np.zeros(2)
         if speed > 0.0 and not at_end and lag < p.waypoint_tolerance:
             self.s = min(self.s + speed * dt, self.path.length)

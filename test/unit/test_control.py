@@ -74,3 +74,21 @@ def test_unicycle_and_deviation_helpers():
     p = unicycle_step((0, 0, 0), 1.0, math.pi / 2, 1.0)      # quarter circle of radius 2/pi
     assert p == pytest.approx([2 / math.pi, 2 / math.pi, math.pi / 2])
     assert max_deviation(np.array([[1.0, 0.5]]), np.array([[0, 0], [2, 0]])) == pytest.approx(0.5)
+
+
+def test_the_robot_reaches_the_goal_slowly_so_it_does_not_overrun_it():
+    """Arrival at full speed left robots 4-5 cm past the goal once they had braked (the wheels take
+    0.3 s to stop from 0.2 m/s); the carrot brakes instead, and the last command is slow."""
+    f = PathFollower([(0, 0), (2, 0)])
+    pose, u = np.array([0.0, 0.0, 0.0]), []
+    for _ in range(1000):
+        c = f.step(pose, 0.05)
+        if c.done:
+            break
+        u.append(c.u)
+        pose = unicycle_step(pose, c.u, c.w, 0.05)
+    assert c.done
+    assert max(u) > 0.19                                       # full speed on the way
+    assert u[-1] < 0.05, u[-10:]
+    braking = u[-1] ** 2 / (2 * 0.66)                          # the Burger's 0.66 m/s^2 wheel ramp
+    assert f.goal_error(pose) + braking < 0.06

@@ -60,6 +60,7 @@ NODE_KEYS = ("robot", "frame_id", "robots", "priority", "obstacles", "visualize_
 _LATEST = rospy.Time(0)
 TF_STALE = 3.0   # s of sim time: an older transform is stale (its publisher stopped; at rtf 0 the sim
                  # runs 20x real time, so a loaded planner can lag 1 s of sim time)
+FRESH_WAIT = 0.25   # s of wall time a tick waits at most for its odometry transform to catch up with /clock
 
 
 class PlannerNode:
@@ -106,6 +107,7 @@ class PlannerNode:
                                retries=int(rospy.get_param("~retries", 2)),
                                log=lambda s: rospy.loginfo(s), watchdog=watchdog, layer=layer)
         self.rate_hz = controller.rate
+        self.odom_frame, self.base_frame = f"{self.robot}/odom", f"{self.robot}/base_footprint"
 
         self.goal_param = rospy.get_param("~goal", None)
         if self.goal_param not in (None, "", [], "none"):   # "none": roslaunch drops an empty name:=
@@ -220,6 +222,22 @@ class PlannerNode:
         if stamp is None and rospy.get_time() - t.header.stamp.to_sec() > TF_STALE:
             return None
         return np.array(pose2d_of(t))
+
+    def await_fresh_odometry(self, now: float) -> None:
+        """Wait (``FRESH_WAIT`` s of wall time at most) until the robot's odom -> base_footprint is no
+        older than one control period at sim time ``now``. The /clock and /tf connections are read
+        apart: a planner busy with 20 robots' transforms at rtf 0 saw /clock up to 0.6 s of sim time
+        ahead of its own pose (median 0.23 s), and drove on that stale pose past its goal. In
+        lockstep the simulator waits for this tick's command, so the backlog drains."""
+        deadline = time.monotonic() + FRESH_WAIT
+        while not rospy.is_shutdown():
+            try:
+                stamp = self.tf_buffer.get_latest_common_time(self.odom_frame, self.base_frame).to_sec()
+            except tf2_ros.TransformException:
+                return
+            if now - stamp <= 1.0 / self.rate_hz or time.monotonic() >= deadline:
+                return
+            time.sleep(0.002)
 
     def wait_for_pose(self, timeout: float = 30.0) -> np.ndarray:
         deadline = time.time() + timeout
@@ -388,6 +406,7 @@ class PlannerNode:
             dt, last_tick = max(now - last_tick, 0.0), now   # all of it: driving time in sim seconds
             # actionlib's status timer dies on a jump back in time, possibly after we resumed
             revive_timer(self.move_base.server.action_server, "status_timer", f"{self.robot} move_base status timer")
+            self.await_fresh_odometry(now)
             pose = self.pose_of(self.robot)
             if pose is None:
                 if not stale and self.mission.state == State.DRIVING:
