@@ -13,7 +13,11 @@ The first term assumes the work spreads over the cores, the second is the simula
 loaded one inflates it somewhat: caches, context switches), so on a loaded host they are
 conservative.
 
-    source env.sh && nice python3 bench/fleet_rtf.py [--robots 2 8] [--sim-seconds 60]
+At rtf 0 the simulator runs in lockstep with the planners (a driven robot holds it until its next
+command): the wall RTF is then bound by how fast the planners answer, which the CPU figures do not
+show; ``lockstep:=false`` measures the simulator running free.
+
+    source env.sh && nice python3 bench/fleet_rtf.py [--robots 2 8] [--sim-seconds 60] [ARG:=VALUE ...]
 """
 from __future__ import annotations
 
@@ -127,10 +131,10 @@ def probe(root: int, robots: int, span: float) -> None:
     print(json.dumps({"sim": s1 - s0, "wall": w1 - w0, "load": load, "cpu": cpu}))
 
 
-def measure(n: int, span: float, seed: int) -> dict:
+def measure(n: int, span: float, seed: int, args=()) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{free_port()}", ROS_HOME=tmp)
-        cmd = ["rosrun", "path_planning", "fleet", fleet_file(n, seed, tmp), "rtf:=0", f"results_dir:={tmp}"]
+        cmd = ["rosrun", "path_planning", "fleet", fleet_file(n, seed, tmp), "rtf:=0", f"results_dir:={tmp}", *args]
         with launched(cmd, env) as launch:
             code = f"import sys; sys.path.insert(0, {HERE!r}); import fleet_rtf; fleet_rtf.probe({launch.pid}, {n}, {span})"
             out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=600)
@@ -160,10 +164,11 @@ def main(argv=None):
     ap.add_argument("--robots", type=int, nargs="+", default=[2, 8])
     ap.add_argument("--sim-seconds", type=float, default=60.0, help="sim s measured per N")
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("args", nargs="*", metavar="ARG:=VALUE", help="launch args of the fleet (lockstep:=false)")
     a = ap.parse_args(argv)
     cores = len(os.sched_getaffinity(0))
     for n in a.robots:
-        report(n, measure(n, a.sim_seconds, a.seed), cores)
+        report(n, measure(n, a.sim_seconds, a.seed, a.args), cores)
 
 
 if __name__ == "__main__":

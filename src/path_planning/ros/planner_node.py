@@ -427,13 +427,15 @@ class PlannerNode:
             self.map_source.tick(pose)
             self.move_base.tick(pose)
             peers = self.fleet.peers()
-            self._sense(pose, peers)
             tick = self.mission.tick(pose, peers, dt)
             driving = self.mission.state == State.DRIVING
             if driving or was_driving:
                 cmd = Twist()
                 cmd.linear.x, cmd.angular.z = tick.command
                 self.pub_cmd.publish(cmd)
+            # the command first (in lockstep the simulator waits for it), then the latest scan: what
+            # it shows reaches the next tick
+            self._sense(pose, peers)
             self._on_events(tick, pose)
             if self.mission.take_outcome():
                 rec = self.mission.record
