@@ -12,7 +12,7 @@
   <arg name="rviz" default="false" doc="open Rviz with the fleet's generated config"/>
   <arg name="sim" default="" doc="start the simulator (false: use one that is already running; spawn poses are then not applied)"/>
   <arg name="gui" default="" doc="open the pybullet window"/>
-  <arg name="rtf" default="" doc="simulator real-time factor; 0 = as fast as possible (default 1)"/>
+  <arg name="rtf" default="" doc="simulator real-time factor; 0 = as fast as possible, in lockstep with the planners (default 1)"/>
   <arg name="planners" default="" doc="the robots whose planner this launch starts, e.g. 'r1' (the others run on another host); default all"/>
   <arg name="world" default="" doc="Gazebo SDF world, for the simulator, the planners, the map and the markers (model:// through GAZEBO_MODEL_PATH); default the fleet file's, else worlds/mundo.world"/>
   <arg name="sim_world" default="" doc="the simulator's world (default: the planners'); another file puts obstacles there that the planners do not know, for their laser to find"/>

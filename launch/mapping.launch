@@ -17,7 +17,7 @@
   <arg name="ground_truth" default="false" doc="map at the simulator's true poses (tf map -> scan), no correction: mapping with known poses"/>
   <arg name="correct" default="$(eval not ground_truth)" doc="scan-to-map pose correction (false: insert scans at the raw odometry pose)"/>
   <arg name="odom_noise" default="0.0" doc="simulator odometry noise: std of the relative error of each wheel increment, e.g. 0.05"/>
-  <arg name="rtf" default="1.0" doc="simulator real-time factor; 0 = as fast as possible"/>
+  <arg name="rtf" default="1.0" doc="simulator real-time factor; 0 = as fast as possible, in lockstep with the planners"/>
   <arg name="seed" default="0" doc="simulator noise seed"/>
   <arg name="map_update_interval" default="2.0" doc="s of sim time between /map publications"/>
   <arg name="max_time" default="1800.0" doc="s of sim time after which exploration ends regardless"/>

@@ -11,7 +11,7 @@
   <arg name="rviz" default="false" doc="open Rviz"/>
   <arg name="sim" default="true" doc="start the simulator (false: a running one, robots teleported to their starts beforehand)"/>
   <arg name="end_with_monitor" default="true" doc="end the whole run when the monitor has written the results"/>
-  <arg name="rtf" default="0" doc="simulator real-time factor (0: as fast as possible)"/>
+  <arg name="rtf" default="0" doc="simulator real-time factor (0: as fast as possible, in lockstep with the planners)"/>
   <arg name="algorithm" default="rrt" doc="rrt | prm"/>
   <arg name="obstacles_r1" default="prueba1" doc="r1's obstacle set"/>
   <arg name="obstacles_r2" default="prueba1" doc="r2's obstacle set"/>

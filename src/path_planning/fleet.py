@@ -167,7 +167,7 @@ def launch_args(fleet: Fleet) -> List[Tuple[str, str, str]]:
     A = [("sim", "true", "start the simulator (false: use one that runs already; spawn poses are then not applied)"),
          ("rviz", "false", "open rviz with the fleet's config"),
          ("gui", "false", "open the pybullet window"),
-         ("rtf", "1.0", "simulator real-time factor; 0 = as fast as possible"),
+         ("rtf", "1.0", "simulator real-time factor; 0 = as fast as possible, in lockstep with the planners"),
          ("lockstep", "true", "at rtf 0, the simulator waits for driven robots' commands (false: it outruns them)"),
          ("planners", " ".join(fleet.names), "the robots whose planner this launch starts (none; others: another host)"),
          ("visualize_growth", "$(arg rviz)", "replay the trees growing"),
