@@ -93,13 +93,15 @@ class MapPlanningTest(unittest.TestCase):
         block = Box("update", ox + (upd.x + n / 2) * res, oy + (upd.y + n / 2) * res, n * res, n * res)
         pub = rospy.Publisher("/map_updates", OccupancyGridUpdate, queue_size=1, latch=True)
         pub.publish(upd)
-        deadline = rospy.get_time() + 5.0
+        # wall time: taking the update in is message delivery, not sim progress; with both robots
+        # idle the simulator runs free at rtf 0, and 5 s of sim time once passed before it arrived
+        deadline = time.time() + 10.0
         while True:
             after = points(self.plans["r1"](req).plan)
             ok, why = audit_path(after, [block], CLEARANCE - MAP_SLACK, self.world.bounds)
-            if (ok and len(after) > 1) or rospy.get_time() > deadline:
+            if (ok and len(after) > 1) or time.time() > deadline:
                 break
-            rospy.sleep(0.2)
+            time.sleep(0.2)
         self.assertGreater(len(after), 1)
         self.assertTrue(ok, why)
 
