@@ -108,6 +108,7 @@ class PlannerNode:
                                log=lambda s: rospy.loginfo(s), watchdog=watchdog, layer=layer)
         self.rate_hz = controller.rate
         self.odom_frame, self.base_frame = f"{self.robot}/odom", f"{self.robot}/base_footprint"
+        self._stale_ticks = 0
 
         self.goal_param = rospy.get_param("~goal", None)
         if self.goal_param not in (None, "", [], "none"):   # "none": roslaunch drops an empty name:=
@@ -235,7 +236,14 @@ class PlannerNode:
                 stamp = self.tf_buffer.get_latest_common_time(self.odom_frame, self.base_frame).to_sec()
             except tf2_ros.TransformException:
                 return
-            if now - stamp <= 1.0 / self.rate_hz or time.monotonic() >= deadline:
+            if now - stamp <= 1.0 / self.rate_hz:
+                return
+            if time.monotonic() >= deadline:
+                self._stale_ticks += 1
+                if self._stale_ticks % 100 == 1:   # the first, then every 100th: a laggy tf slows every tick
+                    rospy.logwarn("%s: odometry transform %.3f s of sim time behind /clock after %.2f s (wall) of "
+                                  "waiting; ticking on it (%d such ticks)", self.robot, now - stamp, FRESH_WAIT,
+                                  self._stale_ticks)
                 return
             time.sleep(0.002)
 

@@ -311,7 +311,7 @@ class SimNode:
             with self._lock:
                 if left <= 0:
                     for n in self.lockstep.late(t):
-                        rospy.loginfo("sim: %s", self.lockstep.timed_out(n))
+                        rospy.logwarn("sim: %s", self.lockstep.timed_out(n))
                 self._lock.wait(min(max(left, 0.0), 0.05))
                 late = self.lockstep.late(t)
 
