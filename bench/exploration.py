@@ -15,11 +15,13 @@ master port.
 import argparse
 import os
 import re
+import signal
 import subprocess
 import sys
 import tempfile
 import time
 from concurrent.futures import ThreadPoolExecutor
+from functools import partial
 
 import numpy as np
 from scipy.ndimage import label
@@ -67,7 +69,7 @@ def reachable_free(world, grid, spawns, region):
     return np.isin(lab, list(keep))
 
 
-def run(name, wfile, spawns, region, robots, noise, port, out_prefix, max_time, seed):
+def run(name, wfile, spawns, region, robots, noise, port, out_prefix, max_time, seed, record=False, extra=()):
     mapname = f"{out_prefix}_{name}_{len(robots)}r_{'noise' if noise else 'truth'}"
     args = ["roslaunch", "-p", str(port), "path_planning", "mapping.launch", f"world:={wfile}", "rtf:=0",
             f"robots:=[{', '.join(robots)}]", f"map_file:={mapname}", f"max_time:={max_time}",
@@ -77,14 +79,26 @@ def run(name, wfile, spawns, region, robots, noise, port, out_prefix, max_time, 
     if len(robots) == 1:   # the second robot stays parked out of the way, outside the map
         args += ["x_r2:=30.0", "y_r2:=30.0"]
     args += [f"odom_noise:={noise}", f"seed:={seed}"] if noise else ["ground_truth:=true"]
+    args += list(extra)
     env = dict(os.environ, ROS_HOME=tempfile.mkdtemp(prefix="explore_ros_"))
     t0 = time.time()
-    p = subprocess.run(args, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                       timeout=3600)
+    launch = subprocess.Popen(args, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    bag = None
+    if record:   # what the mapper sees (scans, odometry) and the truth, for bench/mapping_replay.py
+        topics = [f"/{r}/{t}" for r in robots for t in ("scan", "odom", "ground_truth")]
+        bag = subprocess.Popen(["rosbag", "record", "-O", mapname + ".bag", "--tcpnodelay"] + topics,
+                               env=dict(env, ROS_MASTER_URI=f"http://localhost:{port}"),
+                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        out, _ = launch.communicate(timeout=3600)
+    finally:
+        if bag is not None:
+            bag.send_signal(signal.SIGINT)
+            bag.wait(timeout=60)
     wall = time.time() - t0
     with open(mapname + ".log", "w") as f:
-        f.write(p.stdout + f"\nbench: {wall:.0f} s of wall time\n")
-    return outcome(mapname, p.stdout, wall)
+        f.write(out + f"\nbench: {wall:.0f} s of wall time\n")
+    return outcome(mapname, out, wall)
 
 
 def read_log(name, wfile, spawns, region, robots, noise, port, out_prefix, max_time, seed):
@@ -113,6 +127,11 @@ def main():
     p.add_argument("--max-time", type=float, default=1500.0, help="s of sim time per run")
     p.add_argument("--parallel", type=int, default=1, help="runs at once (sim time is what is measured)")
     p.add_argument("--png", default="", help="write PREFIX_<world>_<robots>r_<poses>.png renderings")
+    p.add_argument("--port", type=int, default=11600, help="ROS master port of the first run (the next ones count up)")
+    p.add_argument("--launch-arg", action="append", default=[], metavar="NAME:=VALUE",
+                   help="one more mapping.launch argument for every run, e.g. relocalize:=false")
+    p.add_argument("--record", action="store_true",
+                   help="also record each run's scans, odometry and true poses to <out>_<world>_<robots>r_<poses>.bag")
     p.add_argument("--no-run", action="store_true", help="only evaluate the maps and logs of an earlier run at --out")
     p.add_argument("--out", default=os.path.join(tempfile.gettempdir(), "exploration_bench"),
                    help="prefix of the saved maps and logs")
@@ -129,7 +148,7 @@ def main():
                 jobs.append((name, wfile, {r: spawns[r] for r in robots}, region, robots, noise))
     os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
     with ThreadPoolExecutor(max_workers=max(1, a.parallel)) as pool:
-        futures = [pool.submit(read_log if a.no_run else run, n, w, s, rg, rb, nz, 11600 + k, a.out, a.max_time,
+        futures = [pool.submit(read_log if a.no_run else partial(run, record=a.record, extra=a.launch_arg), n, w, s, rg, rb, nz, a.port + k, a.out, a.max_time,
                                a.seed)
                    for k, (n, w, s, rg, rb, nz) in enumerate(jobs)]
         results = [f.result() for f in futures]

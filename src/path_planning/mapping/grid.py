@@ -122,6 +122,12 @@ class LogOddsGrid:
         self.hit_directions = np.zeros((spec.height, spec.width), dtype=np.uint8)  # bit k: hit from sector k
         self.scans = 0
 
+    def copy(self) -> "LogOddsGrid":
+        out = LogOddsGrid(self.spec, self.model)
+        out.logodds, out.observed, out.hit_directions = self.logodds.copy(), self.observed.copy(), self.hit_directions.copy()
+        out.scans = self.scans
+        return out
+
     def insert_scan(self, pose: Sequence[float], ranges: np.ndarray, angles: np.ndarray,
                     range_min: float = 0.0, range_max: float = math.inf, missing_ray_length: float = 0.0) -> int:
         """Insert one scan taken by a scanner at ``pose`` (x, y, yaw in the map). Returns the hit count.

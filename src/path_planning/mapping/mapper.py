@@ -6,17 +6,31 @@ is predicted by applying the odometry increment since the last scan to the last 
 matcher corrects it against the shared map (which holds both robots' walls — the thesis's
 multi-agent motivation, §1.4.3), and the scan is inserted there. ``map_to_odom`` is the correction
 a localization node publishes as the ``map → rX/odom`` transform (REP 105). Beams that end on
-another robot are left out, so that robots do not map each other. ROS-free.
+another robot are left out, so that robots do not map each other.
+
+A wall mapped where the robot merely believes it is ruins the map for every later match. A robot
+whose matches have not been *trusted* (accepted with ``trusted_points`` end points, ``trusted_inliers``
+of them on the map) for ``max_untrusted_distance`` m of odometry — mundo's open border, where the
+LDS-01 sees nothing within its 3.5 m — or whose scan full of structure suddenly disagrees with the
+map is *lost*: its scans still go into the map (exploration and planning need them) but only
+provisionally, beside a copy of the map without them (the anchor). Every ``reloc_every`` scans its
+recent scans' end points are relocalized against the anchor with a wide correlative search
+(:meth:`CorrelativeMatcher.relocalize`); an unambiguous result takes the provisional walls out of
+the map and puts the provisional scans' hits back in, the correction spread over them where the
+drift grew. Both are logged as warnings. ROS-free.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Dict, Optional, Sequence
+import logging
+import math
+from dataclasses import dataclass, field
+from typing import Callable, Dict, Optional, Sequence
 
 import numpy as np
 
-from path_planning.geometry import Pose, compose, inverse
+from path_planning.geometry import Pose, compose, inverse, wrap_angle
 from path_planning.mapping.grid import GridSpec, LogOddsGrid, SensorModel
+from path_planning.errors import ParamError
 from path_planning.mapping.matcher import CorrelativeMatcher, MatchResult, MatcherConfig
 
 
@@ -28,9 +42,26 @@ class MapperConfig:
     robot_radius: float = 0.20       # m: beams ending this close to another robot are dropped
     min_scans_before_matching: int = 3  # per robot: the first scans build the map they match against
     missing_ray_length: float = 0.0  # m: a beam that returned nothing clears this far (0: it changes nothing)
+    trusted_points: int = 40         # an accepted match of at least this many end points ...
+    trusted_inliers: float = 0.8     # ... of which this share on the map is trusted
+    max_untrusted_distance: float = 0.5  # m of odometry without a trusted match: the robot is lost
+    relocalize: bool = True          # a lost robot's scans are provisional until it relocalizes
+                                     # (false: every scan is final at its matched pose)
+    reloc_scans: int = 25            # it relocalizes the end points of its last this many scans ...
+    reloc_every: int = 2             # ... every this many scans
+    max_provisional_scans: int = 1500  # a robot lost this long keeps its scans as they are
     grid: GridSpec = GridSpec()
     model: SensorModel = SensorModel()
     matcher: MatcherConfig = MatcherConfig()
+
+    def __post_init__(self):
+        if not (math.isfinite(self.max_untrusted_distance) and self.max_untrusted_distance > 0):
+            raise ParamError(f"mapper parameter 'max_untrusted_distance' must be > 0 m, got {self.max_untrusted_distance!r}")
+        for name in ("reloc_scans", "reloc_every", "max_provisional_scans"):
+            if not getattr(self, name) >= 1:
+                raise ParamError(f"mapper parameter '{name}' must be >= 1, got {getattr(self, name)!r}")
+        if not self.trusted_points >= 1:
+            raise ParamError(f"mapper parameter 'trusted_points' must be >= 1, got {self.trusted_points!r}")
 
 
 @dataclass
@@ -45,13 +76,22 @@ class RobotTrack:
     scans: int = 0
     accepted: int = 0
     last_match: Optional[MatchResult] = None
+    untrusted: float = 0.0                  # m of odometry without a trusted match (while lost: the
+                                            # distance where the drift could grow)
+    lost: bool = False                      # its scans since are provisional
+    lost_distance: float = 0.0              # m of odometry since it got lost
+    relocalizations: int = 0
+    anchor: Optional[LogOddsGrid] = None    # while lost: the map without its provisional scans
+    lost_log: list = field(default_factory=list)  # while lost, per scan: (pose, untrusted, end points, ranges,
+                                                  # angles, range_min, range_max)
 
 
 class MultiRobotMapper:
     """One grid, many robots. ``add_scan`` per scan; ``grid`` is the map."""
 
-    def __init__(self, config: MapperConfig = MapperConfig()):
+    def __init__(self, config: MapperConfig = MapperConfig(), warn: Optional[Callable[[str], None]] = None):
         self.config = config
+        self.warn = warn or logging.getLogger("path_planning.mapping").warning
         self.grid = LogOddsGrid(config.grid, config.model)
         self.matcher = CorrelativeMatcher(config.matcher)
         self.robots: Dict[str, RobotTrack] = {}
@@ -80,26 +120,120 @@ class MultiRobotMapper:
         Returns the corrected base pose in the map.
         """
         t = self._track(name)
+        cfg = self.config
         odom_pose = tuple(float(v) for v in odom_pose)
         ranges = np.asarray(ranges, dtype=float).copy()
         angles = np.asarray(angles, dtype=float)
         guess = self.predict(name, odom_pose)
         ranges = self._drop_other_robots(name, guess, ranges, angles)
         pose = guess
-        if self.config.correct and t.scans >= self.config.min_scans_before_matching:
+        scan = (ranges, angles, range_min, range_max)
+        if cfg.correct and t.scans >= cfg.min_scans_before_matching:
             step = compose(inverse(t.last_odom), odom_pose)
-            result = self.matcher.match(self.grid, guess, ranges, angles, range_min, range_max, t.scan_offset,
-                                        motion=(float(np.hypot(step[0], step[1])), abs(step[2])))
+            dist = float(np.hypot(step[0], step[1]))
+            result = self.matcher.match(self.grid, guess, *scan, t.scan_offset,
+                                        motion=(dist, abs(step[2])))
             t.last_match = result
             if result:
                 pose = result.pose
                 t.accepted += 1
-        self.grid.insert_scan(compose(pose, t.scan_offset), ranges, angles, range_min, range_max,
-                              self.config.missing_ray_length)
+            if cfg.relocalize:
+                self._track_trust(t, result, dist)
+        self.grid.insert_scan(compose(pose, t.scan_offset), *scan, cfg.missing_ray_length)
+        for other in self.robots.values():   # a lost robot's anchor gets every scan but its own
+            if other.lost and other is not t:
+                other.anchor.insert_scan(compose(pose, t.scan_offset), *scan, cfg.missing_ray_length)
+        if t.lost:
+            t.lost_log.append((pose, t.untrusted, self.matcher.end_points(*scan, t.scan_offset)) + scan)
+            if (len(t.lost_log) - 1) % cfg.reloc_every == 0:
+                pose = self._relocalize(t, pose)
+            if t.lost and len(t.lost_log) >= cfg.max_provisional_scans:
+                self.warn(f"mapper: {t.name} lost for {t.lost_distance:.1f} m without relocalizing: its "
+                          f"{len(t.lost_log)} provisional scans stay in the map as they were matched")
+                self._found(t)
         t.pose, t.last_odom = pose, odom_pose
         t.map_to_odom = compose(pose, inverse(odom_pose))
         t.scans += 1
         return pose
+
+    def _track_trust(self, t: RobotTrack, result: MatchResult, dist: float) -> None:
+        """Count the odometry since the last trusted match (accepted, ``trusted_points`` end points of
+        which ``trusted_inliers`` on the map). The robot is lost past ``max_untrusted_distance``, or at
+        once when a scan of that many end points disagrees with the map (an odometry jump: a slip, a
+        gap in the scans); its scans are then provisional (an anchor keeps the map without them), and
+        the untrusted distance grows only while its matches are not trusted (where the drift grows)."""
+        cfg = self.config
+        enough = result.points >= cfg.trusted_points
+        trusted = bool(result) and enough and result.inliers >= cfg.trusted_inliers
+        if t.lost:
+            t.lost_distance += dist
+            t.untrusted += 0.0 if trusted else dist
+            return
+        if trusted:
+            t.untrusted = 0.0
+            return
+        t.untrusted += dist
+        if enough:   # a scan full of structure off the map
+            why = (f"a scan of {result.points} end points has {100 * result.inliers:.0f} % on the map "
+                   f"(< {100 * cfg.trusted_inliers:.0f} %)")
+            t.untrusted = max(t.untrusted, cfg.max_untrusted_distance)
+        elif t.untrusted > cfg.max_untrusted_distance:
+            why = (f"no trusted match for {t.untrusted:.1f} m (last: {result.points} end points, "
+                   f"{100 * result.inliers:.0f} % on the map)")
+        else:
+            return
+        t.lost, t.anchor, t.lost_log, t.lost_distance = True, self.grid.copy(), [], t.untrusted
+        self.warn(f"mapper: {t.name}: {why}: its scans are provisional until it relocalizes against the map")
+
+    def _relocalize(self, t: RobotTrack, pose: Pose) -> Pose:
+        """The end points of the lost robot's last ``reloc_scans`` scans (at their provisional poses)
+        relocalized against its anchor; on success the provisional scans' walls are moved, the
+        correction spread over them in proportion to the untrusted distance up to each (the drift
+        grew there, not where the matches held the pose)."""
+        back = inverse(pose)
+        xs, ys, bs = [], [], []
+        for pose_i, _, (px, py, beam), *_ in t.lost_log[-self.config.reloc_scans:]:
+            rx, ry, ryaw = compose(back, pose_i)
+            c, s = math.cos(ryaw), math.sin(ryaw)
+            xs.append(rx + c * px - s * py)
+            ys.append(ry + s * px + c * py)
+            bs.append(ryaw + beam)
+        reloc = self.matcher.relocalize(t.anchor, pose, np.concatenate(xs), np.concatenate(ys), np.concatenate(bs))
+        if not reloc:
+            return pose
+        found = reloc.pose
+        refined = self.matcher.match(t.anchor, found, *t.lost_log[-1][3:], t.scan_offset)  # the last scan, finer
+        if refined:
+            found = refined.pose
+        d = (found[0] - pose[0], found[1] - pose[1], wrap_angle(found[2] - pose[2]))
+        self.warn(f"mapper: {t.name} relocalized after {t.lost_distance:.1f} m lost: "
+                  f"corrected by ({d[0]:+.2f} m, {d[1]:+.2f} m, {math.degrees(d[2]):+.1f}°), "
+                  f"{100 * reloc.inliers:.0f} % of its recent end points on the map, "
+                  f"{reloc.score - reloc.runner_up:.2f} nats per matched point ahead of any other pose; "
+                  f"its {len(t.lost_log)} provisional scans re-inserted")
+        # The provisional walls go (every cell they raised gets the anchor's value back); the open
+        # space they cleared stays (a little off at most); the scans' beams that hit something go
+        # in again where they belong.
+        raised = self.grid.logodds > t.anchor.logodds
+        self.grid.logodds[raised] = t.anchor.logodds[raised]
+        self.grid.hit_directions[:] = t.anchor.hit_directions
+        total = max(t.untrusted, 1e-9)
+        for pose_i, drift, _, ranges, angles, range_min, range_max in t.lost_log:
+            f = min(max(drift / total, 0.0), 1.0)
+            rot = f * d[2]   # that share of the correction: a turn about the current pose, then a shift
+            c, s = math.cos(rot), math.sin(rot)
+            ox, oy = pose_i[0] - pose[0], pose_i[1] - pose[1]
+            corrected = (pose[0] + c * ox - s * oy + f * d[0], pose[1] + s * ox + c * oy + f * d[1],
+                         wrap_angle(pose_i[2] + rot))
+            hits = np.where(np.isposinf(ranges), np.nan, ranges)
+            self.grid.insert_scan(compose(corrected, t.scan_offset), hits, angles, range_min, range_max)
+        t.relocalizations += 1
+        self._found(t)
+        return found
+
+    @staticmethod
+    def _found(t: RobotTrack) -> None:
+        t.lost, t.untrusted, t.lost_distance, t.anchor, t.lost_log = False, 0.0, 0.0, None, []
 
     def _drop_other_robots(self, name: str, pose: Pose, ranges: np.ndarray, angles: np.ndarray) -> np.ndarray:
         others = [t.pose for n, t in self.robots.items() if n != name and t.pose is not None]

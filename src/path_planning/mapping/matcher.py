@@ -45,6 +45,18 @@ class MatcherConfig:
                                      # few points on one wall still hold the heading)
     min_incidence_cos: float = 0.3   # drop end points hit at grazing incidence (> ~72° off the normal)
     min_inliers: float = 0.35        # fraction of end points within 2σ of the map at the best pose
+    # global relocalization (after an untrusted stretch): an exhaustive search wide in heading and
+    # position, accepted only when unambiguous
+    reloc_xy: float = 0.6            # m, half width of its translation window
+    reloc_yaw: float = 0.6           # rad, half width of its heading window (34°)
+    reloc_yaw_step: float = 0.02     # rad, its heading step ...
+    reloc_xy_cells: int = 2          # ... and translation step (cells); the best is then refined
+    reloc_points: int = 160          # end points it scores (evenly subsampled from the recent scans')
+    reloc_min_points: int = 40       # end points within 2σ of the map at the found pose, at least ...
+    reloc_min_inliers: float = 0.4   # ... and at least this share of them
+    reloc_margin: float = 0.5        # nats per such end point the best pose must beat the best distinct one by
+    reloc_distinct_xy: float = 0.15  # m: poses farther than this from the best (or ...
+    reloc_distinct_yaw: float = 0.08  # rad: ... turned more than this) are distinct
 
     def __post_init__(self):
         for name in ("search_xy", "search_yaw", "coarse_yaw_step", "sigma", "prior_xy", "prior_yaw"):
@@ -53,14 +65,20 @@ class MatcherConfig:
         for name in ("prior_xy_per_m", "prior_yaw_per_rad", "prior_yaw_per_m"):
             if not getattr(self, name) >= 0:
                 raise ParamError(f"matcher parameter '{name}' must be >= 0, got {getattr(self, name)!r}")
+        if not 0 < self.p_random < 1:
+            raise ParamError(f"matcher parameter 'p_random' must be in (0, 1), got {self.p_random!r}")
+        if not 0 <= self.reloc_min_inliers <= 1:
+            raise ParamError(f"matcher parameter 'reloc_min_inliers' must be in [0, 1], got {self.reloc_min_inliers!r}")
+        for name in ("reloc_xy", "reloc_yaw", "reloc_yaw_step", "reloc_distinct_xy", "reloc_distinct_yaw",
+                     "reloc_xy_cells"):
+            if not getattr(self, name) > 0:
+                raise ParamError(f"matcher parameter '{name}' must be > 0, got {getattr(self, name)!r}")
 
     def prior_widths(self, motion: Sequence[float]) -> Tuple[float, float]:
         """Prior stds (m, rad) after moving ``motion`` = (distance m, |turn| rad) since the last scan."""
         dist, turn = abs(float(motion[0])), abs(float(motion[1]))
         return (self.prior_xy + self.prior_xy_per_m * dist,
                 self.prior_yaw + self.prior_yaw_per_rad * turn + self.prior_yaw_per_m * dist)
-        if not 0 < self.p_random < 1:
-            raise ParamError(f"matcher parameter 'p_random' must be in (0, 1), got {self.p_random!r}")
 
 
 @dataclass(frozen=True)
@@ -71,6 +89,22 @@ class MatchResult:
     accepted: bool
     inliers: float
     points: int
+
+    def __bool__(self) -> bool:
+        return self.accepted
+
+
+@dataclass(frozen=True)
+class RelocResult:
+    """A relocalization: the pose found (the guess when refused), whether it was accepted, why not,
+    and its score per end point against the best distinct pose's (nats; the margin is their gap)."""
+
+    pose: Tuple[float, float, float]
+    accepted: bool
+    reason: str
+    score: float = -math.inf
+    runner_up: float = -math.inf
+    inliers: float = 0.0
 
     def __bool__(self) -> bool:
         return self.accepted
@@ -147,16 +181,125 @@ class CorrelativeMatcher:
         ox, oy, oyaw = scan_offset
         return ox + r * np.cos(oyaw + a), oy + r * np.sin(oyaw + a), a
 
-    def _window(self, grid: LogOddsGrid, guess, px, py, sector, prior) -> Optional["_Window"]:
-        """The likelihood field around the end points at ``guess``, padded for the search; None when
-        the map there is still empty."""
+    def end_points(self, ranges, angles, range_min: float, range_max: float,
+                   scan_offset: Sequence[float] = (0.0, 0.0, 0.0)) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """A scan's usable end points (x, y in the base frame) and beam directions (rad, base frame),
+        as :meth:`match` scores them."""
+        px, py, beam = self._end_points(ranges, angles, range_min, range_max, scan_offset)
+        return px, py, beam + scan_offset[2]
+
+    def relocalize(self, grid: LogOddsGrid, guess: Sequence[float], px: np.ndarray, py: np.ndarray,
+                   beam: np.ndarray) -> RelocResult:
+        """Find the base pose within ``reloc_xy`` / ``reloc_yaw`` of ``guess`` that puts the end points
+        (``px``, ``py`` in the base frame, beam directions ``beam``; several scans' at once give more
+        structure) on the map, with no motion prior: every heading (``reloc_yaw_step``) × every
+        one-cell shift scored exhaustively (each beam against cells hit from its direction at that
+        heading). Refused unless at least ``reloc_min_points`` end points (and ``reloc_min_inliers``
+        of them) lie on the map there, the best pose is inside the window (not on its edge: the true
+        one may lie beyond) and it beats every pose distinct from it by ``reloc_margin`` nats per such
+        end point (a lone wall, a corridor, a repeated pattern are ambiguous)."""
+        cfg = self.config
+        guess = tuple(float(v) for v in guess)
+        if px.size < cfg.reloc_min_points:
+            return RelocResult(guess, False, f"{px.size} usable end points (< {cfg.reloc_min_points})")
+        if px.size > cfg.reloc_points:
+            k = np.linspace(0, px.size - 1, cfg.reloc_points).round().astype(int)
+            px, py, beam = px[k], py[k], beam[k]
+        win = self._window(grid, guess, px, py, None, (math.inf, math.inf), cfg.reloc_xy, turn=True)
+        if win is None:
+            return RelocResult(guess, False, "no map around the end points")
+        n_yaw = int(math.ceil(cfg.reloc_yaw / cfg.reloc_yaw_step))
+        dyaw = cfg.reloc_yaw_step * np.arange(-n_yaw, n_yaw + 1)
+        _, hp, wp = win.field.shape
+        n_xy = int(math.ceil(cfg.reloc_xy / win.res))
+        sh = np.arange(-n_xy, n_xy + 1, cfg.reloc_xy_cells)
+        shift_y, shift_x = np.meshgrid(sh, sh, indexing="ij")
+        shifts = (shift_y * wp + shift_x).ravel()
+        flat = win.field.reshape(-1)
+        score = np.empty((dyaw.size, shifts.size))
+        inliers = np.empty((dyaw.size, shifts.size), dtype=np.int64)
+        level = self._inlier_level()
+        for k, d in enumerate(dyaw):   # one heading at a time: (shifts, points) stays small
+            u, v = win.to_field(np.array(guess[0]), np.array(guess[1]), np.array(guess[2] + d))
+            iu = np.clip(np.rint(u).astype(np.int64), n_xy, wp - 1 - n_xy)
+            iv = np.clip(np.rint(v).astype(np.int64), n_xy, hp - 1 - n_xy)
+            base = direction_bin(guess[2] + d + beam) * (hp * wp) + iv * wp + iu
+            vals = flat[base[None, :] + shifts[:, None]]
+            score[k] = vals.sum(axis=1)
+            inliers[k] = np.count_nonzero(vals >= level, axis=1)
+        best = np.unravel_index(int(np.argmax(score)), score.shape)
+        off_x, off_y = win.res * shift_x.ravel()[None, :], win.res * shift_y.ravel()[None, :]
+        bx, by, bt = float(off_x[0, best[1]]), float(off_y[0, best[1]]), float(dyaw[best[0]])
+        found = (guess[0] + bx, guess[1] + by, wrap_angle(guess[2] + bt))
+        n_in = int(inliers[best])
+        if n_in < max(cfg.reloc_min_points, cfg.reloc_min_inliers * px.size):
+            return RelocResult(guess, False, f"{n_in} of {px.size} end points on the map at best (need "
+                                             f"{cfg.reloc_min_points} and {100 * cfg.reloc_min_inliers:.0f} %)",
+                               inliers=n_in / px.size)
+        distinct = ((np.hypot(off_x - bx, off_y - by) > cfg.reloc_distinct_xy)
+                    | (np.abs(dyaw[:, None] - bt) > cfg.reloc_distinct_yaw))
+        masked = np.where(distinct, score, -np.inf)
+        second = np.unravel_index(int(np.argmax(masked)), score.shape)
+        top, runner = float(score[best]) / n_in, float(masked[second]) / n_in
+        if top - runner < cfg.reloc_margin:
+            rx, ry, rt = float(off_x[0, second[1]]), float(off_y[0, second[1]]), float(dyaw[second[0]])
+            return RelocResult(guess, False, f"ambiguous: a pose {math.hypot(rx - bx, ry - by):.2f} m, "
+                                             f"{math.degrees(rt - bt):.0f}° from the best scores within "
+                                             f"{top - runner:.2f} nats per matched end point", top, runner,
+                               n_in / px.size)
+        if abs(best[0] - n_yaw) == n_yaw or max(abs(bx), abs(by)) >= n_xy * win.res - 1e-9:
+            return RelocResult(guess, False, f"the best pose ({bx:+.2f} m, {by:+.2f} m, {math.degrees(bt):+.0f}°) "
+                                             f"is on the edge of the search window", top, runner, n_in / px.size)
+        bx, by, bt = self._refine_points(win, guess, (bx, by, bt), direction_bin(guess[2] + bt + beam),
+                                         cfg.reloc_xy_cells * win.res, cfg.reloc_yaw_step, cfg.fine_steps + 1)
+        found = (guess[0] + bx, guess[1] + by, wrap_angle(guess[2] + bt))
+        return RelocResult(found, True, "", top, runner, n_in / px.size)
+
+    def _refine(self, win: "_Window", guess, weight: float, best) -> Tuple[float, float, float]:
+        """Bilinear scoring (weighted, plus the motion prior) around the coarse ``best``."""
+        return self._refine_points(win, guess, best, win.sector, win.res, self.config.coarse_yaw_step,
+                                   self.config.fine_steps, weight, True)
+
+    def _refine_points(self, win: "_Window", guess, best, sector, xy_step: float, yaw_step: float, rounds: int,
+                       weight: float = 1.0, prior: bool = False) -> Tuple[float, float, float]:
+        """Bilinear scoring on a 3×3×3 grid around ``best`` (half the coarse steps), the step halving
+        every round; with ``prior`` the motion prior too."""
+        bx, by, bt = best
+        step_xy, step_yaw = xy_step / 2.0, yaw_step / 2.0
+        o = np.array([-1.0, 0.0, 1.0])
+        for _ in range(rounds):
+            cand_x, cand_y, cand_yaw = (g.ravel() for g in np.meshgrid(bx + step_xy * o, by + step_xy * o,
+                                                                       bt + step_yaw * o, indexing="ij"))
+            u, v = win.to_field(guess[0] + cand_x, guess[1] + cand_y, guess[2] + cand_yaw)
+            s = weight * self._score_bilinear(win.field, sector, u, v)
+            if prior:
+                s = s + self._log_prior(win, cand_x, cand_y, cand_yaw)
+            k = int(np.argmax(s))
+            bx, by, bt = float(cand_x[k]), float(cand_y[k]), float(cand_yaw[k])
+            step_xy, step_yaw = step_xy / 2.0, step_yaw / 2.0
+        return bx, by, bt
+
+    def _inlier_level(self) -> float:
+        """The likelihood field's value at 2σ from the map: end points at or above it are inliers."""
+        p = self.config.p_random
+        return math.log(p + (1 - p) * math.exp(-2.0))
+
+    def _window(self, grid: LogOddsGrid, guess, px, py, sector, prior, shift: Optional[float] = None,
+                turn: bool = False) -> Optional["_Window"]:
+        """The likelihood field around the end points at ``guess``, padded for translations up to
+        ``shift`` m (default ``search_xy``) and, with ``turn``, for any rotation about the robot; None
+        when the map there is still empty."""
         cfg = self.config
         res = grid.spec.resolution
-        n_xy = int(math.ceil(cfg.search_xy / res))
+        shift = cfg.search_xy if shift is None else shift
+        n_xy = int(math.ceil(shift / res))
         pad = 2 * n_xy + 2
         c, s = math.cos(guess[2]), math.sin(guess[2])
         wx, wy = guess[0] + c * px - s * py, guess[1] + s * px + c * py
-        margin = cfg.search_xy + 3 * cfg.sigma + 2 * res
+        if turn:   # a rotated end point stays on its circle about the robot
+            r = float(np.hypot(px, py).max())
+            wx, wy = np.array([guess[0] - r, guess[0] + r]), np.array([guess[1] - r, guess[1] + r])
+        margin = shift + 3 * cfg.sigma + 2 * res
         field, (i0, j0) = grid.likelihood_window((wx.min() - margin, wy.min() - margin),
                                                  (wx.max() + margin, wy.max() + margin), cfg.sigma, cfg.p_random)
         floor = math.log(cfg.p_random)
@@ -194,31 +337,13 @@ class CorrelativeMatcher:
         best = np.unravel_index(int(np.argmax(score)), score.shape)
         return float(off_x[best]), float(off_y[best]), float(off_yaw[best])
 
-    def _refine(self, win: "_Window", guess, weight: float, best) -> Tuple[float, float, float]:
-        """Bilinear scoring on a 3×3×3 grid around ``best``, the step halving every round."""
-        cfg = self.config
-        bx, by, bt = best
-        step_xy, step_yaw = win.res / 2.0, cfg.coarse_yaw_step / 2.0
-        o = np.array([-1.0, 0.0, 1.0])
-        for _ in range(cfg.fine_steps):
-            cand_x, cand_y, cand_yaw = (g.ravel() for g in np.meshgrid(bx + step_xy * o, by + step_xy * o,
-                                                                       bt + step_yaw * o, indexing="ij"))
-            u, v = win.to_field(guess[0] + cand_x, guess[1] + cand_y, guess[2] + cand_yaw)
-            s = self._score_bilinear(win.field, win.sector, u, v)
-            k = int(np.argmax(weight * s + self._log_prior(win, cand_x, cand_y, cand_yaw)))
-            bx, by, bt = float(cand_x[k]), float(cand_y[k]), float(cand_yaw[k])
-            step_xy, step_yaw = step_xy / 2.0, step_yaw / 2.0
-        return bx, by, bt
-
     def _inlier_fraction(self, win: "_Window", pose) -> float:
         """Share of end points within 2σ of the map at ``pose``."""
-        p_random = self.config.p_random
         _, hp, wp = win.field.shape
         u, v = win.to_field(np.array(pose[0]), np.array(pose[1]), np.array(pose[2]))
         iu = np.clip(np.rint(u).astype(np.int64), 0, wp - 1)
         iv = np.clip(np.rint(v).astype(np.int64), 0, hp - 1)
-        inlier_level = math.log(p_random + (1 - p_random) * math.exp(-2.0))
-        return float(np.mean(win.field[win.sector, iv, iu] >= inlier_level))
+        return float(np.mean(win.field[win.sector, iv, iu] >= self._inlier_level()))
 
     def _not_grazing(self, r: np.ndarray, a: np.ndarray, use: np.ndarray) -> np.ndarray:
         """True for end points whose surface (through both neighbouring end points, beams in angle

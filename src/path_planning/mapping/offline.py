@@ -4,6 +4,8 @@ in one loop (what ``launch/mapping.launch`` does with nodes, in one process and 
 ``pose_source`` chooses what the mapper is given as each scan's odometry: ``"truth"`` (the
 simulator's ground-truth pose: the mapping-only upper bound) or ``"odom"`` (wheel odometry, noisy
 when ``odom_noise`` > 0). The robots are steered on the mapper's pose estimate, as the nodes do.
+:func:`replay` feeds scans recorded from the nodes (``bench/mapping_replay.py`` reads them from a bag)
+through the mapper again.
 """
 from __future__ import annotations
 
@@ -94,4 +96,44 @@ def map_world(sim_params, mapper_config: MapperConfig = MapperConfig(),
         sim_time = state.time
     return MappingRun(mapper=mapper, sim_time=sim_time, wall_time=time.perf_counter() - start, scans=scans,
                       contacts=contacts, finished=finished, stopped_growing=stopped, pose_errors=errors, heading_errors=heading,
+                      insert_time=insert_time)
+
+
+@dataclass(frozen=True)
+class RecordedScan:
+    """One scan as the mapper node receives it: the robot, its stamp (s), the base pose in the robot's
+    odom frame at that stamp, the readings, and (for scoring only) the true base pose in the map."""
+
+    robot: str
+    stamp: float
+    odom_pose: Tuple[float, float, float]
+    ranges: np.ndarray
+    angles: np.ndarray
+    range_min: float
+    range_max: float
+    truth: Optional[Tuple[float, float, float]] = None
+
+
+def replay(scans: Sequence[RecordedScan], mapper_config: MapperConfig = MapperConfig(),
+           scan_offset: Sequence[float] = (0.0, 0.0, 0.0)) -> MappingRun:
+    """Feed recorded scans (in stamp order) through a fresh mapper, as the mapper node does: the same
+    scans give the same map, so a matcher change is measured on one trajectory, without ROS."""
+    start = time.perf_counter()
+    mapper = MultiRobotMapper(mapper_config)
+    errors: Dict[str, list] = {}
+    heading: Dict[str, list] = {}
+    insert_time = 0.0
+    for s in sorted(scans, key=lambda s: s.stamp):
+        if s.robot not in mapper.robots:
+            mapper.add_robot(s.robot, scan_offset=scan_offset)
+            errors[s.robot], heading[s.robot] = [], []
+        t0 = time.perf_counter()
+        est = mapper.add_scan(s.robot, s.odom_pose, s.ranges, s.angles, s.range_min, s.range_max)
+        insert_time += time.perf_counter() - t0
+        if s.truth is not None:
+            errors[s.robot].append(float(np.hypot(est[0] - s.truth[0], est[1] - s.truth[1])))
+            heading[s.robot].append(wrap_angle(est[2] - s.truth[2]))
+    sim_time = (scans[-1].stamp - scans[0].stamp) if scans else 0.0
+    return MappingRun(mapper=mapper, sim_time=sim_time, wall_time=time.perf_counter() - start, scans=len(scans),
+                      contacts=0, finished=True, stopped_growing=False, pose_errors=errors, heading_errors=heading,
                       insert_time=insert_time)

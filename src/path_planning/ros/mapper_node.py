@@ -7,6 +7,8 @@ base pose, per scan) and, with ``~publish_tf``, the corrected ``map → <robot>/
 ``~pose_frame`` map takes each scan's pose from tf ``map → scan`` (the simulator's ground truth) in
 place of odometry: mapping with known poses. ``~missing_data_ray_length`` (m, default 0): a beam
 that returned nothing clears that far (open space becomes known; exploration needs it).
+``~relocalize`` and ``~max_untrusted_distance``: :class:`MapperConfig`'s (a robot without a trusted
+match maps no walls until it relocalizes; the mapper logs both as warnings).
 """
 from __future__ import annotations
 
@@ -51,7 +53,15 @@ class MapperNode:
         missing = float(rospy.get_param("~missing_data_ray_length", 0.0))
         if not (math.isfinite(missing) and missing >= 0):
             raise ParamError(f"~missing_data_ray_length must be a finite number >= 0 m, got {missing}")
-        self.mapper = MultiRobotMapper(MapperConfig(correct=correct, missing_ray_length=missing))
+        defaults = MapperConfig()
+        try:
+            config = MapperConfig(correct=correct, missing_ray_length=missing,
+                                  relocalize=bool(rospy.get_param("~relocalize", defaults.relocalize)),
+                                  max_untrusted_distance=float(rospy.get_param("~max_untrusted_distance",
+                                                                               defaults.max_untrusted_distance)))
+        except (TypeError, ValueError) as exc:
+            raise ParamError(f"mapper parameter: {exc}") from None
+        self.mapper = MultiRobotMapper(config, warn=rospy.logwarn)
         self.lock = threading.Lock()
         self.buffer = tf2_ros.Buffer(rospy.Duration(10.0))
         self.listener = tf2_ros.TransformListener(self.buffer)
@@ -67,8 +77,8 @@ class MapperNode:
         rospy.Timer(rospy.Duration(self.interval), self.publish_map)
         if self.publish_tf:
             rospy.Timer(rospy.Duration(0.05), self.publish_transforms)
-        rospy.loginfo("mapper: robots %s, pose correction %s, /map every %.1f s, %s map -> rX/odom",
-                      self.robots, "on" if correct else "off", self.interval,
+        rospy.loginfo("mapper: robots %s, pose correction %s (relocalization %s), /map every %.1f s, %s map -> rX/odom",
+                      self.robots, "on" if correct else "off", "on" if config.relocalize else "off", self.interval,
                       "publishing" if self.publish_tf else "not publishing")
 
     def on_scan(self, scan: LaserScan, robot: str) -> None:
@@ -110,8 +120,9 @@ class MapperNode:
         rospy.logdebug("mapper: /map %.1f m² known; matches accepted %s", known, tracks)
 
     def publish_transforms(self, _event=None) -> None:
-        with self.lock:
-            corrections = {n: t.map_to_odom for n, t in self.mapper.robots.items()}
+        # without the lock: a relocalization re-inserting a lost robot's scans holds it for seconds,
+        # and the corrections (tuples, replaced whole) are safe to read meanwhile
+        corrections = {n: t.map_to_odom for n, t in list(self.mapper.robots.items())}
         stamp = rospy.Time.now() + rospy.Duration(0.1)  # valid a little ahead, as gmapping's
         out = []
         for name, (x, y, yaw) in corrections.items():

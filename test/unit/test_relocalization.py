@@ -1,0 +1,92 @@
+"""The mapper's trust and relocalization: a robot whose scans see nothing to match against keeps its
+scans provisional, and a wide correlative search puts them back where they belong."""
+import math
+
+import numpy as np
+import pytest
+
+from path_planning.errors import ParamError
+from path_planning.geometry import compose
+from path_planning.mapping.grid import LogOddsGrid
+from path_planning.mapping.mapper import MapperConfig, MultiRobotMapper
+from path_planning.mapping.matcher import CorrelativeMatcher
+from path_planning.mapping.metrics import map_quality
+from path_planning.world import Box, World
+from test_mapping import ANGLES, R_MAX, R_MIN, SMALL, _room_map, room_world, scan
+
+
+def _relocalize(grid, world, true, guess):
+    m = CorrelativeMatcher()
+    return m.relocalize(grid, guess, *m.end_points(scan(world, true), ANGLES, R_MIN, R_MAX))
+
+
+def test_relocalize_recovers_a_30_degree_heading_error():
+    world = room_world()
+    g = _room_map(world, [(-2.0, -1.0, 0.0), (-1.5, 1.2, 1.0), (0.0, -1.2, 2.0)])
+    true = (-0.8, 0.2, 0.4)
+    guess = (true[0] + 0.25, true[1] - 0.2, true[2] + math.radians(30))
+    # the scan matcher's window (0.1 rad) cannot reach it
+    near = CorrelativeMatcher().match(g, guess, scan(world, true), ANGLES, R_MIN, R_MAX, motion=(0.5, 1.0))
+    assert abs(near.pose[2] - true[2]) > 0.3
+    res = _relocalize(g, world, true, guess)
+    assert res.accepted, res
+    assert math.hypot(res.pose[0] - true[0], res.pose[1] - true[1]) < 0.06, res
+    assert abs(res.pose[2] - true[2]) < 0.015, res
+    assert res.score - res.runner_up >= CorrelativeMatcher().config.reloc_margin
+
+
+def test_relocalize_refuses_an_ambiguous_or_unsupported_pose():
+    # Beside one long straight wall every pose along it explains the scan as well: refused, and
+    # the guess is kept.
+    world = World(boxes=(Box("wall", 0.0, 0.0, 30.0, 0.15),))
+    g = LogOddsGrid(SMALL)
+    for x in np.arange(-2.0, 2.01, 0.5):
+        g.insert_scan((x, -1.0, 0.0), scan(world, (x, -1.0, 0.0)), ANGLES, R_MIN, R_MAX)
+    true, guess = (0.0, -1.0, 0.0), (0.3, -1.05, 0.1)
+    res = _relocalize(g, world, true, guess)
+    assert not res.accepted and res.reason.startswith("ambiguous") and res.pose == guess, res
+    # nothing mapped yet, and a scan with too few end points
+    assert not _relocalize(LogOddsGrid(SMALL), world, true, guess)
+    m = CorrelativeMatcher()
+    few = np.full(360, np.inf)
+    few[:10] = 1.0
+    res = m.relocalize(g, guess, *m.end_points(few, ANGLES, R_MIN, R_MAX))
+    assert not res.accepted and "end points" in res.reason
+
+
+def _blind_drive(relocalize: bool):
+    """Drive through the room; for 1.2 m the laser sees nothing (an open border) while the odometry's
+    heading drifts by 0.3 rad about where the blindness began; then the walls come back."""
+    world = room_world()
+    warnings = []
+    mapper = MultiRobotMapper(MapperConfig(grid=SMALL, relocalize=relocalize), warn=warnings.append)
+    mapper.add_robot("a")
+    path = [(-2.6 + 0.06 * k, -1.2 + 0.01 * k, 0.1 * math.sin(0.2 * k)) for k in range(80)]
+    blind = range(25, 45)
+    px, py = path[blind.start][:2]
+    for k, true in enumerate(path):
+        e = 0.3 * min(max(k - blind.start, 0), len(blind)) / len(blind)
+        c, s = math.cos(e), math.sin(e)   # odometry = the true path turned by e about (px, py)
+        drift = (px - c * px + s * py, py - s * px - c * py, e)
+        ranges = np.full(360, np.inf) if k in blind else scan(world, true)
+        mapper.add_scan("a", compose(drift, true), ranges, ANGLES, R_MIN, R_MAX)
+    return map_quality(mapper.grid.to_grid(), world), mapper, warnings, path[-1]
+
+
+def test_blind_drift_maps_no_walls_where_the_robot_merely_believed_it_was():
+    q_old, _, quiet, _ = _blind_drive(relocalize=False)   # walls mapped turned by up to 0.3 rad: F1 0.62
+    q, mapper, warnings, true = _blind_drive(relocalize=True)
+    t = mapper.robots["a"]
+    assert t.relocalizations >= 1 and not t.lost
+    assert math.hypot(t.pose[0] - true[0], t.pose[1] - true[1]) < 0.06 and abs(t.pose[2] - true[2]) < 0.02, t.pose
+    assert q.precision > 0.95 and q.f1 > 0.95 and q_old.f1 < 0.8, (q, q_old)
+    assert not quiet
+    assert any("provisional until it relocalizes" in w for w in warnings), warnings
+    assert any("relocalized after" in w and "corrected by" in w for w in warnings), warnings
+
+
+def test_mapper_parameters_are_checked():
+    with pytest.raises(ParamError, match="max_untrusted_distance"):
+        MapperConfig(max_untrusted_distance=0.0)
+    with pytest.raises(ParamError, match="reloc_every"):
+        MapperConfig(reloc_every=0)
