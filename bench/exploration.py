@@ -148,8 +148,8 @@ def main():
                 jobs.append((name, wfile, {r: spawns[r] for r in robots}, region, robots, noise))
     os.makedirs(os.path.dirname(a.out) or ".", exist_ok=True)
     with ThreadPoolExecutor(max_workers=max(1, a.parallel)) as pool:
-        futures = [pool.submit(read_log if a.no_run else partial(run, record=a.record, extra=a.launch_arg), n, w, s, rg, rb, nz, a.port + k, a.out, a.max_time,
-                               a.seed)
+        job = read_log if a.no_run else partial(run, record=a.record, extra=a.launch_arg)
+        futures = [pool.submit(job, n, w, s, rg, rb, nz, a.port + k, a.out, a.max_time, a.seed)
                    for k, (n, w, s, rg, rb, nz) in enumerate(jobs)]
         results = [f.result() for f in futures]
     print(f"exploration: frontiers (explore_lite rules), no routes; F1 against the true walls (1 cell), "

@@ -111,7 +111,7 @@ def main():
     p.add_argument("--missing-ray-length", type=float, default=3.5, help="m, as mapping.launch's frontier exploration")
     p.add_argument("--png", default="", help="write PREFIX_<bag name>.png")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                   help="a MapperConfig field (matcher.KEY: a MatcherConfig one), e.g. --set max_untrusted_distance=1e9")
+                   help="a MapperConfig field (matcher.KEY: a MatcherConfig one), e.g. --set relocalize=false")
     a = p.parse_args()
     wfile, spawns, region = worlds()[a.world]
     world = load_world(wfile)
@@ -134,8 +134,8 @@ def main():
               f"{err.mean():7.3f}/{err.max():<7.3f} {np.degrees(yaw.max()):8.1f}° "
               f"{1000 * run.insert_time / max(run.scans, 1):8.1f}")
         if a.png:
-            render(grid, world, f"{a.png}_{name}.png", f"replay of {name}: F1 {q.f1:.3f}, explored {100 * explored:.1f}%",
-                   limits=region)
+            render(grid, world, f"{a.png}_{name}.png",
+                   f"replay of {name}: F1 {q.f1:.3f}, explored {100 * explored:.1f}%", limits=region)
 
 
 if __name__ == "__main__":

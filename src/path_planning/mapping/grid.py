@@ -124,7 +124,8 @@ class LogOddsGrid:
 
     def copy(self) -> "LogOddsGrid":
         out = LogOddsGrid(self.spec, self.model)
-        out.logodds, out.observed, out.hit_directions = self.logodds.copy(), self.observed.copy(), self.hit_directions.copy()
+        out.logodds, out.observed = self.logodds.copy(), self.observed.copy()
+        out.hit_directions = self.hit_directions.copy()
         out.scans = self.scans
         return out
 
