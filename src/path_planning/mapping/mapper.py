@@ -56,7 +56,8 @@ class MapperConfig:
 
     def __post_init__(self):
         if not (math.isfinite(self.max_untrusted_distance) and self.max_untrusted_distance > 0):
-            raise ParamError(f"mapper parameter 'max_untrusted_distance' must be > 0 m, got {self.max_untrusted_distance!r}")
+            raise ParamError(f"mapper parameter 'max_untrusted_distance' must be > 0 m, "
+                             f"got {self.max_untrusted_distance!r}")
         for name in ("reloc_scans", "reloc_every", "max_provisional_scans"):
             if not getattr(self, name) >= 1:
                 raise ParamError(f"mapper parameter '{name}' must be >= 1, got {getattr(self, name)!r}")
