@@ -338,7 +338,10 @@ class Mission:
         self.log(f"{self.robot}: ABORTED: {reason}")
 
     def _settling(self, pose, dt: float) -> None:
-        """After arrival: the goal error is taken once the robot has come to rest."""
+        """After arrival: the goal error is taken once the robot has come to rest. A step of no sim
+        time (two ticks at one /clock) says nothing about the speed: it neither counts nor resets."""
+        if dt <= 0 and self._last_pose is not None:
+            return
         moved = float(np.hypot(*(pose[:2] - self._last_pose[:2]))) if self._last_pose is not None else 0.0
         self._last_pose = pose
         if self.goal is not None:

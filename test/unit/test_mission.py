@@ -51,3 +51,22 @@ def test_goal_inside_a_wall_is_refused_and_robot_stays():
     assert not r and "Wall_47" in r.reason
     assert m.state == State.IDLE and m.tick((3.0, -2.0, 0.0), {}, 0.05).command == (0.0, 0.0)
     assert m.record.status == "GOAL_IN_COLLISION" and not m.record.success
+
+
+def test_goal_error_is_final_at_rest_even_with_ticks_of_no_sim_time():
+    """Ticks with dt 0 (two at one /clock) neither count as rest nor reset it: the goal error comes."""
+    world, _ = build_world(obstacles="prueba1")
+    m = Mission("r1", world, load_params().with_overrides(algorithm="rrt", seed=1))
+    pose = np.array([3.0, -2.0, 0.0])
+    assert m.plan_to((3.5, -2.0), pose)
+    t = 0.0
+    while m.state == State.DRIVING and t < 60.0:
+        tick = m.tick(pose, {}, 0.05)
+        pose = unicycle_step(pose, tick.u, tick.w, 0.05)
+        t += 0.05
+    assert m.state == State.ARRIVED
+    final = False
+    for k in range(40):   # at rest, every other tick of no sim time: 1 s of sim time in all
+        m.tick(pose, {}, 0.05 if k % 2 else 0.0)
+        final = final or m.take_outcome()
+    assert final and m.record.goal_error <= 0.1

@@ -1,12 +1,21 @@
 """Message helpers over :mod:`path_planning.geometry`: quaternion fields ↔ yaw, planar poses of
-Pose/Transform messages, and point arrays ↔ nav_msgs/Path. The only place these conversions live."""
+Pose/Transform messages, point arrays ↔ nav_msgs/Path, and sim time → stamps. The only place these
+conversions live."""
 from __future__ import annotations
 
+import genpy
 import numpy as np
 from geometry_msgs.msg import PoseStamped, Quaternion
 from nav_msgs.msg import Path
 
 from path_planning.geometry import Pose, quaternion_to_yaw, yaw_to_quaternion
+
+
+def stamp_of(t: float) -> genpy.Time:
+    """The stamp of sim time ``t`` s to the nearest nanosecond. ``Time.from_sec`` truncates, and the
+    simulator's k/120 s fall one ns short of the control grid (0.05 s → 49999999 ns): a Rate deadline
+    on the grid then missed its /clock and the next tick came twice at one time (dt 0)."""
+    return genpy.Time(0, int(round(t * 1e9)))
 
 
 def yaw_of(q) -> float:
