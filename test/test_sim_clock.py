@@ -1,12 +1,16 @@
 #!/usr/bin/python3
 """rostest: with rtf 1 the sim node's /clock advances at wall speed (within 10 %), its first
-value is not zero, and it comes at 50 Hz of sim time or more."""
+value is not zero, and it comes at the simulator's clock_rate of sim time (no lower than the
+controllers' rate: each control tick wakes on a /clock)."""
 import time
 import unittest
 
 import rospy
 import rostest
 from rosgraph_msgs.msg import Clock
+
+from path_planning.control import ControllerParams
+from path_planning.sim.params import SimParams
 
 
 class SimClockTest(unittest.TestCase):
@@ -23,7 +27,9 @@ class SimClockTest(unittest.TestCase):
         stamps = [s[1] for s in samples]
         self.assertEqual(stamps, sorted(stamps), "/clock went backwards")
         hz = (len(w) - 1) / (w[-1][1] - w[0][1])  # messages per second of sim time
-        self.assertGreaterEqual(hz, 50.0, f"/clock at {hz:.1f} Hz of sim time")
+        self.assertAlmostEqual(hz, SimParams().clock_rate, delta=0.1 * SimParams().clock_rate,
+                               msg=f"/clock at {hz:.1f} Hz of sim time")
+        self.assertGreaterEqual(hz, 0.95 * ControllerParams().rate, f"/clock at {hz:.1f} Hz of sim time")
 
 
 if __name__ == "__main__":

@@ -5,6 +5,7 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
+from path_planning.control import ControllerParams
 from path_planning.sim.params import ParamError, RobotSpec, SimParams, parse_robots
 from path_planning.sim.robot import Pose2D, WheelOdometry, read_geometry
 
@@ -14,7 +15,9 @@ def test_defaults_are_the_thesis_launch():
     assert [(r.name, r.x, r.y, r.yaw) for r in p.robots] == [("r1", 0.0, 0.0, 0.0), ("r2", 2.11, 2.44, 0.0)]
     assert (p.max_linear, p.max_angular, p.cmd_timeout) == (0.22, 2.84, 0.5)
     assert (p.lidar_beams, p.lidar_range_min, p.lidar_range_max, p.lidar_rate) == (360, 0.12, 3.5, 5.0)
-    assert p.clock_rate >= 50.0 and p.clock_rate <= p.step_rate  # /clock: at least 50 Hz of sim time
+    # /clock at least at the controllers' rate (every control tick wakes on one), at most every step
+    assert ControllerParams().rate <= p.clock_rate <= p.step_rate
+    assert p.wheel_tf_rate <= p.odom_rate
 
 
 def test_from_dict_types_and_robots():

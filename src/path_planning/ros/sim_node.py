@@ -7,8 +7,9 @@ Publishes what a TurtleBot3 in Gazebo gives, per robot ``rX``: ``/rX/odom`` (whe
 such as the mapper publishes it). It also publishes what robot_state_publisher would from the URDF
 (which stays on the parameter server as ``/rX/robot_description`` for rviz): the fixed joints
 (``rX/base_footprint → rX/base_link → rX/base_scan``, ...) once on the latched ``/tf_static``, and
-the wheel links at their joint angles in every robot's tf message: one process instead of one
-per robot, each of which looked its tf_prefix up on the master at every joint state. The latter is *perfect
+the wheel links at their joint angles in a tf message of their own at ``wheel_tf_rate``: one
+process instead of one per robot, each of which looked its tf_prefix up on the master at every
+joint state. The latter is *perfect
 localization*: ground truth composed with the inverse odometry, so ``map → rX/base_footprint`` is
 always the true pose (identity while odometry is exact, since odometry starts at the spawn pose).
 Subscribes ``/rX/cmd_vel`` (saturated to the Burger's limits; the robot stops after ``cmd_timeout``
@@ -26,7 +27,6 @@ import collections
 import sys
 import threading
 import time
-import warnings
 from typing import Dict, Optional, Tuple
 
 import rospy
@@ -45,8 +45,9 @@ try:
 except ImportError as exc:   # a checkout newer than its build
     raise ImportError(f"{exc}: the package's services are not built; run `make setup` (the catkin build "
                       "generates them) and source env.sh again") from exc
-from path_planning.ros.conversions import set_yaw, yaw_of
+from path_planning.ros.conversions import set_yaw, stamp_of, yaw_of
 from path_planning.ros.faults import init_node
+from path_planning.ros.topics import publisher
 from path_planning.sim.lockstep import Lockstep
 from path_planning.sim.params import SimParams, resolve_paths, robots_to_list
 from path_planning.sim.robot import LEFT_JOINT, RIGHT_JOINT, LinkFrame, Pose2D, read_frames
@@ -58,14 +59,6 @@ ODOM_COVARIANCE = [1e-3, 0, 0, 0, 0, 0,
                    0, 0, 0, 1e6, 0, 0,
                    0, 0, 0, 0, 1e6, 0,
                    0, 0, 0, 0, 0, 1e-3]
-
-
-def publisher(topic: str, msg_class, queue_size: Optional[int], **kw) -> rospy.Publisher:
-    """A rospy publisher; ``queue_size=None`` is rospy's synchronous mode (serialized and written
-    in publish(), no writer thread per connection), chosen here on purpose: no warning for it."""
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", SyntaxWarning)
-        return rospy.Publisher(topic, msg_class, queue_size=queue_size, **kw)
 
 
 def read_params() -> SimParams:
@@ -135,16 +128,24 @@ class _RobotIO:
 
     def transforms(self, map_tf: bool) -> list:
         """The robot's transforms in the shared tf message (filled in place at each odometry tick)."""
-        return ([self.tf_map] if map_tf else []) + [self.tf_odom] + self.tf_wheels
+        return ([self.tf_map] if map_tf else []) + [self.tf_odom]
+
+    def fill_wheels(self, odom, stamp) -> None:
+        """The wheel links' transforms at the odometry sample's joint angles."""
+        for tw, joint, angle in zip(self.tf_wheels, (LEFT_JOINT, RIGHT_JOINT), odom.wheel_angles):
+            tw.header.stamp = stamp
+            r = tw.transform.rotation
+            r.x, r.y, r.z, r.w = self.frames.wheel(joint, angle).rotation
 
 
 class SimNode:
     """Runs the simulator loop in the calling thread; ROS callbacks only queue data for it.
 
     Per control period (120 Hz of sim time) the loop steps the core and publishes; /clock goes out
-    every ``clock_every`` periods (``clock_rate``, 60 Hz) and at every odometry or scan tick, before
-    the messages stamped with that time; all robots' transforms go in one TFMessage per odometry
-    tick. With ``sync_publish`` the sim thread writes each message to its subscribers' sockets
+    every ``clock_every`` periods (``clock_rate``, 20 Hz: each /clock wakes every sleeping thread of
+    every node) and at every scan tick, before the scans stamped with that time; odometry (30 Hz) may
+    be stamped up to one /clock period ahead of /clock. All robots' odometry transforms go in one
+    TFMessage per odometry tick, their wheels in another at every ``wheel_every``-th. With ``sync_publish`` the sim thread writes each message to its subscribers' sockets
     itself (rospy's queue_size=None): rospy's queued mode hands every message to a writer thread
     per connection and yields to it (time.sleep(0)), about 100 us per message against 25 us."""
 
@@ -165,8 +166,11 @@ class SimNode:
         self.io = {n: _RobotIO(n, params, sim.lidar, frames) for n in sim.robot_names}
         # one TFMessage for every robot's map -> odom, odom -> base_footprint and wheels, filled in place
         self._tf = TFMessage([t for n in sim.robot_names for t in self.io[n].transforms(params.publish_map_tf)])
+        self._tf_wheels = TFMessage([t for n in sim.robot_names for t in self.io[n].tf_wheels])
+        self.wheel_every = max(1, int(round(params.odom_rate / params.wheel_tf_rate)))
+        self._odom_ticks = 0
         self.tf_static_pub = rospy.Publisher("/tf_static", TFMessage, queue_size=1, latch=True)
-        self.tf_static_pub.publish(TFMessage([_transform(n, link, rospy.Time.from_sec(sim.time))
+        self.tf_static_pub.publish(TFMessage([_transform(n, link, stamp_of(sim.time))
                                               for n in sim.robot_names for link in frames.fixed]))
         self.clock_every = max(1, int(round(1.0 / (params.clock_rate * sim.period))))
         self._cmd_subs = {n: rospy.Subscriber(f"/{n}/cmd_vel", Twist, self._on_cmd_vel, callback_args=n,
@@ -181,13 +185,13 @@ class SimNode:
         self._clock = Clock()
         self.steps = 0
         self._publish_contacts(None, 0.0)
-        rospy.loginfo("sim: %d robot(s) %s in %s (%d walls), rtf %s%s, physics %.0f Hz, odom %.0f Hz, "
-                      "lidar %.0f Hz, /clock %.0f Hz (%s publishing); map -> rX/odom is perfect localization",
+        rospy.loginfo("sim: %d robot(s) %s in %s (%d walls), rtf %s%s, physics %.0f Hz, odom %.0f Hz "
+                      "(wheel tf %.0f Hz), lidar %.0f Hz, /clock %.0f Hz (%s publishing); map -> rX/odom is perfect localization",
                       len(sim.robot_names), robots_to_list(params.robots), sim.world.source,
                       len(sim.world.walls), params.rtf or "max",
                       f" (lockstep: a driven robot holds it {params.lockstep_lag:g} s after its last cmd_vel)"
                       if self.lockstep else "", params.physics_rate, params.odom_rate,
-                      params.lidar_rate, 1.0 / (self.clock_every * sim.period), "synchronous" if sync else "queued")
+                      params.odom_rate / self.wheel_every, params.lidar_rate, 1.0 / (self.clock_every * sim.period), "synchronous" if sync else "queued")
 
     # --- callbacks (other threads): hand data over -------------------------------------------
 
@@ -317,7 +321,7 @@ class SimNode:
 
     def _publish_clock(self, t: float):
         """Publish /clock at ``t`` unless it already says so; the stamp."""
-        stamp = rospy.Time.from_sec(t)
+        stamp = stamp_of(t)
         if self._clock.clock != stamp:
             self._clock.clock = stamp
             self.clock_pub.publish(self._clock)
@@ -326,12 +330,19 @@ class SimNode:
     def publish(self, state) -> None:
         t = state.time
         stamp = None
-        if state.odom_tick or state.scan_tick or self.steps % self.clock_every == 0 or self.steps == 1:
-            stamp = self._publish_clock(t)  # first at one control period: never time 0
+        if state.scan_tick or self.steps % self.clock_every == 0 or self.steps == 1:
+            self._publish_clock(t)  # first at one control period: never time 0
+        if state.odom_tick or state.scan_tick:
+            stamp = stamp_of(t)
         if state.odom_tick:
             for r in state.robots:
                 self._publish_odom(r, stamp)
             self.tf_pub.publish(self._tf)
+            if self._odom_ticks % self.wheel_every == 0:
+                for r in state.robots:
+                    self.io[r.name].fill_wheels(r.odom, stamp)
+                self.tf_pub.publish(self._tf_wheels)
+            self._odom_ticks += 1
         if state.scan_tick:
             for r in state.robots:
                 io = self.io[r.name]
@@ -342,8 +353,8 @@ class SimNode:
             self._publish_contacts(state, t)
 
     def _publish_odom(self, r, stamp) -> None:
-        """Fill and publish the robot's odom, ground truth and joint states; fill its transforms
-        (published by ``publish`` in the one TFMessage)."""
+        """Fill and publish the robot's odom, ground truth and joint states; fill its odometry
+        transforms (published by ``publish`` in the one TFMessage)."""
         io = self.io[r.name]
         o, g = r.odom, r.truth
         m = io.odom
@@ -372,16 +383,12 @@ class SimNode:
         tm.header.stamp = stamp
         tm.transform.translation.x, tm.transform.translation.y = corr.x, corr.y
         set_yaw(tm.transform.rotation, corr.yaw)
-        for tw, joint, angle in zip(io.tf_wheels, (LEFT_JOINT, RIGHT_JOINT), o.wheel_angles):
-            tw.header.stamp = stamp
-            r = tw.transform.rotation
-            r.x, r.y, r.z, r.w = io.frames.wheel(joint, angle).rotation
 
     # --- contacts ---------------------------------------------------------------------------
 
     def _publish_contacts(self, state, t: float) -> None:
         msg = DiagnosticArray()
-        msg.header.stamp = rospy.Time.from_sec(t)
+        msg.header.stamp = stamp_of(t)
         for name in self.sim.robot_names:
             r = state.robot(name) if state is not None else None
             contacts = r.contacts if r is not None else frozenset()

@@ -45,6 +45,9 @@ class SimParams:
     physics_rate: float = 240.0           # Hz, physics steps per simulated second
     solver_iterations: int = 20           # pybullet constraint solver iterations per step
     odom_rate: float = 30.0               # Hz: odometry, ground truth, joint states, tf
+    wheel_tf_rate: float = 10.0           # Hz: the wheel links' tf (ROS layer only: rviz's wheels turning),
+                                          #   in a message of its own at every odom_rate/wheel_tf_rate-th odometry
+                                          #   tick (rounded): every planner takes in every robot's tf
     lidar_rate: float = 5.0               # Hz: LDS-01 scans
     step_rate: float = 120.0              # Hz: control periods (step() calls, /clock); physics_rate/step_rate
                                           #   physics steps each, rounded
@@ -63,8 +66,10 @@ class SimParams:
     map_frame: str = "map"                # the shared world frame (ROS layer only)
     publish_map_tf: bool = True           # ROS layer only: publish map -> rX/odom (perfect localization);
                                           #   false when a localization node (the mapper) publishes it
-    clock_rate: float = 60.0              # Hz of sim time: /clock (ROS layer only); a whole number of control
-                                          #   periods apart (rounded), and also at every odometry and scan tick
+    clock_rate: float = 20.0              # Hz of sim time: /clock (ROS layer only), the controllers' rate (every
+                                          #   node wakes at each /clock); a whole number of control periods apart
+                                          #   (rounded), and also at every scan tick (not at odometry ticks:
+                                          #   odometry may be stamped ahead of /clock by up to one period)
     sync_publish: bool = True             # ROS layer only: publish from the sim loop itself (rospy
                                           #   queue_size=None: no writer-thread hand-off per message, 4x cheaper);
                                           #   false: rospy's queued publishers (a stalled subscriber only loses
@@ -74,7 +79,7 @@ class SimParams:
     def __post_init__(self):
         for name in ("physics_rate", "odom_rate", "lidar_rate", "step_rate", "clock_rate", "lidar_range_min",
                      "lidar_range_max", "max_linear", "max_angular", "cmd_timeout", "wheel_torque",
-                     "wheel_acceleration", "lockstep_timeout"):
+                     "wheel_acceleration", "lockstep_timeout", "wheel_tf_rate"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0):
                 raise ParamError(f"parameter '{name}' must be a positive number, got {v!r}")
@@ -91,6 +96,8 @@ class SimParams:
         for rate in ("odom_rate", "lidar_rate", "step_rate"):
             if getattr(self, rate) > self.physics_rate:
                 raise ParamError(f"parameter '{rate}' {getattr(self, rate)} Hz exceeds physics_rate {self.physics_rate} Hz")
+        if self.wheel_tf_rate > self.odom_rate:
+            raise ParamError(f"parameter 'wheel_tf_rate' {self.wheel_tf_rate} Hz exceeds odom_rate {self.odom_rate} Hz")
         if self.clock_rate > self.step_rate:
             raise ParamError(f"parameter 'clock_rate' {self.clock_rate} Hz exceeds step_rate {self.step_rate} Hz")
         if not self.robots:
