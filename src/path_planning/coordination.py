@@ -109,12 +109,23 @@ def in_way(point: Sequence[float], peer: Peer, distance: float) -> bool:
     """Whether ``point`` lies within ``distance`` of ``peer``'s remaining path, not counting the
     stretch just behind the peer (a robot following it is not in its way)."""
     rem = np.asarray(peer.remaining, dtype=float).reshape(-1, 2)
+    if len(rem) < 2 or _box_gap(point, rem) >= distance:
+        return False
     p = np.asarray(point[:2], dtype=float)
-    if len(rem) < 2 or point_to_polyline(p[None], rem)[0] >= distance:
+    if point_to_polyline(p[None], rem)[0] >= distance:
         return False
     if float(np.dot(p - rem[0], rem[1] - rem[0])) >= 0.0:
         return True
     return bool(point_to_polyline(p[None], _from_arc(rem, distance))[0] < distance)
+
+
+def _box_gap(point: Sequence[float], poly: np.ndarray) -> float:
+    """Distance from ``point`` to the bounding box of ``poly`` (K, 2): a lower bound of its distance
+    to the polyline, cheap enough to skip the far peers at every control step."""
+    lo, hi = poly.min(axis=0), poly.max(axis=0)
+    dx = max(lo[0] - point[0], point[0] - hi[0], 0.0)
+    dy = max(lo[1] - point[1], point[1] - hi[1], 0.0)
+    return math.hypot(dx, dy)
 
 
 def _from_arc(poly: np.ndarray, s0: float) -> np.ndarray:
@@ -155,10 +166,13 @@ class Coordinator:
             ahead = dx * math.cos(th) + dy * math.sin(th) > 0.0
             if dist < p.stop_distance and ahead and (q.rank < me or self._peer_in_my_way(q, own)):
                 return self._wait(out, q, f"{q.name} {dist:.2f} m ahead")
-        probe = self._ahead(own, p.lookahead)
+        probe = None   # the path ahead lies within lookahead of the pose
         for q in higher:
-            if q.parked:
+            if q.parked or _box_gap((x, y), np.asarray(q.remaining, dtype=float).reshape(-1, 2)) >= \
+                    p.safe_distance + p.lookahead:
                 continue
+            if probe is None:
+                probe = self._ahead(own, p.lookahead)
             d = point_to_polyline(probe, q.remaining)
             if d[0] >= p.safe_distance and np.any(d < p.safe_distance):
                 return self._wait(out, q, f"yielding to {q.name} (its path crosses mine ahead)")

@@ -46,6 +46,7 @@ from path_planning.ros.faults import TimeGuard, init_node, revive_timer
 from path_planning.ros.fleet_peers import FleetPeers, fleet_robots
 from path_planning.ros.map_source import MapSource
 from path_planning.ros.move_base_server import MoveBaseServer
+from path_planning.ros.topics import publisher
 from path_planning.watchdog import WatchdogParams
 from path_planning.world import build_world, package_root, parse_bounds
 
@@ -61,6 +62,19 @@ _LATEST = rospy.Time(0)
 TF_STALE = 3.0   # s of sim time: an older transform is stale (its publisher stopped; at rtf 0 the sim
                  # runs 20x real time, so a loaded planner can lag 1 s of sim time)
 FRESH_WAIT = 0.25   # s of wall time a tick waits at most for its odometry transform to catch up with /clock
+
+
+class _TfListener(tf2_ros.TransformListener):
+    """A TransformListener that also sets ``arrived`` after each /tf message is in the buffer, so a
+    tick waiting for its odometry wakes when it comes instead of polling."""
+
+    def __init__(self, buffer):
+        self.arrived = threading.Event()
+        super().__init__(buffer)
+
+    def callback(self, data):
+        super().callback(data)
+        self.arrived.set()
 
 
 class PlannerNode:
@@ -117,12 +131,13 @@ class PlannerNode:
             self.goal_param = None
 
         self.tf_buffer = tf2_ros.Buffer(cache_time=rospy.Duration(10.0))
-        self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
+        self.tf_listener = _TfListener(self.tf_buffer)
         self.pub_markers = rospy.Publisher("planner/markers", MarkerArray, queue_size=2, latch=True)
         self.pub_plan = rospy.Publisher("plan", Path, queue_size=1, latch=True)
         self.pub_reserved = rospy.Publisher("planner/reserved", Path, queue_size=1, latch=True)
         self.pub_result = rospy.Publisher("planner/result", String, queue_size=1, latch=True)
-        self.pub_cmd = rospy.Publisher("cmd_vel", Twist, queue_size=1)
+        # written in publish(): no hand-off to a writer thread (in lockstep the simulator waits for it)
+        self.pub_cmd = publisher("cmd_vel", Twist, None)
         self.contacts_at_start = None
         self.contacts = 0
         self._contacts_before = 0
@@ -231,7 +246,9 @@ class PlannerNode:
         ahead of its own pose (median 0.23 s), and drove on that stale pose past its goal. In
         lockstep the simulator waits for this tick's command, so the backlog drains."""
         deadline = time.monotonic() + FRESH_WAIT
+        arrived = self.tf_listener.arrived
         while not rospy.is_shutdown():
+            arrived.clear()
             try:
                 stamp = self.tf_buffer.get_latest_common_time(self.odom_frame, self.base_frame).to_sec()
             except tf2_ros.TransformException:
@@ -245,7 +262,7 @@ class PlannerNode:
                                   "waiting; ticking on it (%d such ticks)", self.robot, now - stamp, FRESH_WAIT,
                                   self._stale_ticks)
                 return
-            time.sleep(0.002)
+            arrived.wait(min(deadline - time.monotonic(), 0.05))
 
     def wait_for_pose(self, timeout: float = 30.0) -> np.ndarray:
         deadline = time.time() + timeout
