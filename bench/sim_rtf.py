@@ -77,6 +77,7 @@ def run_case(n: int, seconds: float, world: str, long_run: float = 0.0):
     poses = spawn_poses(n, world)
     robots = "[" + ", ".join(f"{{name: b{i}, x: {x:.2f}, y: {y:.2f}, yaw: 0.0}}" for i, (x, y) in enumerate(poses)) + "]"
     cmd = [sys.executable, os.path.join(ROOT, "scripts", "sim_node"), "__name:=sim", "_rtf:=0.0",
+           "_lockstep_lag:=0.0",   # one latched command per robot: no controller to wait for
            f"_world:={world}", f"_robots:={robots}", "_cmd_timeout:=1000000.0"]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     latest = {"sim": 0.0}
