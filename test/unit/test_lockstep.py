@@ -1,4 +1,7 @@
 """Lockstep at rtf 0: which driven robots hold the simulation, and what a timeout does."""
+import threading
+import time
+
 from path_planning.sim.lockstep import Lockstep
 
 
@@ -31,3 +34,52 @@ def test_a_timeout_doubles_the_lag_up_to_the_cap_then_lets_go_and_a_stop_resets_
     assert ls.late(9.0) == []
     ls.command("r1", 9.0, 0.0, 0.0)
     assert ls.lag("r1") == 0.06
+
+
+def _waiter(ls, t, cond, timeout=2.0, connected=lambda n: True, stop=lambda: False):
+    warned = []
+    t0 = time.monotonic()
+    ls.wait(t, cond, timeout, connected, stop, warned.append)
+    return time.monotonic() - t0, warned
+
+
+def test_wait_does_not_wait_for_a_command_that_already_came():
+    """The command arrives between the caller's lateness check and the wait (while it published
+    /clock): its notify found nobody waiting, and the wait must not sleep a slice for it."""
+    cond = threading.Condition()
+    ls = Lockstep(["r1"], lag=0.06)
+    ls.command("r1", 1.0, 0.2, 0.0)
+    assert ls.late(1.06) == ["r1"]
+    with cond:
+        ls.command("r1", 1.06, 0.2, 0.0)   # no one waits yet: this notify is lost
+        cond.notify()
+    took, warned = _waiter(ls, 1.06, cond)
+    assert took < 0.01 and not warned
+
+
+def test_wait_ends_on_the_next_command_from_another_thread_and_on_a_timeout():
+    cond = threading.Condition()
+    ls = Lockstep(["r1"], lag=0.06)
+    ls.command("r1", 1.0, 0.2, 0.0)
+
+    def later():
+        time.sleep(0.2)
+        with cond:
+            ls.command("r1", 1.06, 0.2, 0.0)
+            cond.notify()
+    threading.Thread(target=later).start()
+    took, warned = _waiter(ls, 1.06, cond)
+    assert 0.15 < took < 0.5 and not warned
+    took, warned = _waiter(ls, 1.12, cond, timeout=0.1)   # no command comes: the lag doubles once
+    assert 0.09 < took < 0.5 and warned == ["r1: no cmd_vel within 0.060 s of sim time: its lockstep lag is now 0.120 s"]
+
+
+def test_wait_lets_go_of_a_robot_whose_controller_left_and_stops_on_request():
+    cond = threading.Condition()
+    ls = Lockstep(["r1"], lag=0.06)
+    ls.command("r1", 1.0, 0.2, 0.0)
+    took, warned = _waiter(ls, 1.1, cond, connected=lambda n: False)
+    assert took < 0.01 and ls.late(5.0) == []
+    ls.command("r1", 1.0, 0.2, 0.0)
+    took, _ = _waiter(ls, 1.1, cond, stop=lambda: True)
+    assert took < 0.01 and ls.late(1.1) == ["r1"]

@@ -305,19 +305,10 @@ class SimNode:
         if not late:
             return
         self._publish_clock(t)
-        deadline = time.monotonic() + self.params.lockstep_timeout
-        while late and not rospy.is_shutdown() and not self._requests:
-            for n in late:
-                if self._cmd_subs[n].get_num_connections() == 0:
-                    with self._lock:
-                        self.lockstep.release(n)
-            left = deadline - time.monotonic()
-            with self._lock:
-                if left <= 0:
-                    for n in self.lockstep.late(t):
-                        rospy.logwarn("sim: %s", self.lockstep.timed_out(n))
-                self._lock.wait(min(max(left, 0.0), 0.05))
-                late = self.lockstep.late(t)
+        self.lockstep.wait(t, self._lock, self.params.lockstep_timeout,
+                           connected=lambda n: self._cmd_subs[n].get_num_connections() > 0,
+                           stop=lambda: rospy.is_shutdown() or bool(self._requests),
+                           warn=lambda s: rospy.logwarn("sim: %s", s))
 
     def _publish_clock(self, t: float):
         """Publish /clock at ``t`` unless it already says so; the stamp."""

@@ -9,12 +9,15 @@ next one arrives. A robot at rest, or whose controller went away, holds nothing.
 No controller rate is configured here: a controller slower than ``lag`` makes the wait time out
 (``timeout`` s of wall time), which doubles that robot's lag (up to ``max_lag``, then it holds nothing)
 and says so; the lag is back to ``lag`` once the robot is told to stop. ROS-free:
-the simulator node calls ``command`` from its callbacks and ``late`` / ``timed_out`` from its loop.
+the simulator node calls ``command`` from its callbacks (under a lock) and ``late`` / ``wait`` from
+its loop.
 """
 from __future__ import annotations
 
+import threading
+import time
 from dataclasses import dataclass
-from typing import Dict, List
+from typing import Callable, Dict, List
 
 
 @dataclass
@@ -56,3 +59,32 @@ class Lockstep:
 
     def lag(self, name: str) -> float:
         return self._robots[name].lag
+
+    def wait(self, t: float, cond: threading.Condition, timeout: float, connected: Callable[[str], bool],
+             stop: Callable[[], bool], warn: Callable[[str], None]) -> None:
+        """Block until no driven robot is late at sim time ``t``: its command came (``command`` is
+        called under ``cond``, which it notifies), its controller left (``connected`` false), or
+        ``timeout`` s of wall time passed for it (``timed_out``, told to ``warn``); ``stop`` true
+        ends the wait. Lateness is checked under ``cond`` before every wait, so a command that came
+        while the caller published /clock is not waited for (a lost wake-up: one hold in a hundred
+        took a whole 50 ms slice, and holds were most of a two-robot run's wall time)."""
+        deadline = time.monotonic() + timeout
+        while not stop():
+            with cond:
+                late = self.late(t)
+            if not late:
+                return
+            gone = [n for n in late if not connected(n)]
+            with cond:
+                for n in gone:
+                    self.release(n)
+                late = self.late(t)
+                if not late:
+                    return
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    for n in late:
+                        warn(self.timed_out(n))
+                    deadline = time.monotonic() + timeout
+                    continue
+                cond.wait(min(left, 0.05))
