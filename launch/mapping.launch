@@ -16,7 +16,7 @@
        doc="where the explorer saves the map at the end (mapname: writes MAPNAME.pgm + MAPNAME.yaml); empty: do not save"/>
   <arg name="ground_truth" default="false" doc="map at the simulator's true poses (tf map -> scan), no correction: mapping with known poses"/>
   <arg name="correct" default="$(eval not ground_truth)" doc="scan-to-map pose correction (false: insert scans at the raw odometry pose)"/>
-  <arg name="relocalize" default="true" doc="the mapper stops mapping walls for a robot without a trusted scan match and relocalizes it against the map (false: every scan is mapped at its matched pose)"/>
+  <arg name="relocalize" default="true" doc="a robot without a trusted scan match is lost: its scans go in provisionally until the mapper relocalizes it against the map (false: every scan is mapped at its matched pose)"/>
   <arg name="odom_noise" default="0.0" doc="simulator odometry noise: std of the relative error of each wheel increment, e.g. 0.05"/>
   <arg name="rtf" default="1.0" doc="simulator real-time factor; 0 = as fast as possible, in lockstep with the planners"/>
   <arg name="seed" default="0" doc="simulator noise seed"/>

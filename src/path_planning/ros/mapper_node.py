@@ -8,7 +8,8 @@ base pose, per scan) and, with ``~publish_tf``, the corrected ``map → <robot>/
 place of odometry: mapping with known poses. ``~missing_data_ray_length`` (m, default 0): a beam
 that returned nothing clears that far (open space becomes known; exploration needs it).
 ``~relocalize`` and ``~max_untrusted_distance``: :class:`MapperConfig`'s (a robot without a trusted
-match maps no walls until it relocalizes; the mapper logs both as warnings).
+match for that distance is lost: its scans go in provisionally until it relocalizes against the map
+without them; the mapper logs both as warnings).
 """
 from __future__ import annotations
 
@@ -31,6 +32,13 @@ from path_planning.ros.conversions import pose2d_of, set_yaw
 from path_planning.ros.fleet_peers import fleet_names
 from path_planning.ros.map_msgs import metadata, to_msg
 from path_planning.ros.faults import init_node
+
+
+def _flag(value) -> bool:
+    """A boolean parameter as given (bool("false") would be True: a silent wrong answer)."""
+    if isinstance(value, bool):
+        return value
+    raise ValueError(f"~relocalize must be true or false, got {value!r}")
 
 
 class MapperNode:
@@ -56,7 +64,7 @@ class MapperNode:
         defaults = MapperConfig()
         try:
             config = MapperConfig(correct=correct, missing_ray_length=missing,
-                                  relocalize=bool(rospy.get_param("~relocalize", defaults.relocalize)),
+                                  relocalize=_flag(rospy.get_param("~relocalize", defaults.relocalize)),
                                   max_untrusted_distance=float(rospy.get_param("~max_untrusted_distance",
                                                                                defaults.max_untrusted_distance)))
         except (TypeError, ValueError) as exc:

@@ -9,8 +9,7 @@ such as the mapper publishes it). It also publishes what robot_state_publisher w
 (``rX/base_footprint → rX/base_link → rX/base_scan``, ...) once on the latched ``/tf_static``, and
 the wheel links at their joint angles in a tf message of their own at ``wheel_tf_rate``: one
 process instead of one per robot, each of which looked its tf_prefix up on the master at every
-joint state. The latter is *perfect
-localization*: ground truth composed with the inverse odometry, so ``map → rX/base_footprint`` is
+joint state. ``map → rX/odom`` is *perfect localization*: ground truth composed with the inverse odometry, so ``map → rX/base_footprint`` is
 always the true pose (identity while odometry is exact, since odometry starts at the spawn pose).
 Subscribes ``/rX/cmd_vel`` (saturated to the Burger's limits; the robot stops after ``cmd_timeout``
 without one) and ``/rX/initialpose`` (rviz's 2D Pose Estimate teleports the robot). Service
@@ -145,8 +144,8 @@ class SimNode:
     every ``clock_every`` periods (``clock_rate``, 20 Hz: each /clock wakes every sleeping thread of
     every node) and at every scan tick, before the scans stamped with that time; odometry (30 Hz) may
     be stamped up to one /clock period ahead of /clock. All robots' odometry transforms go in one
-    TFMessage per odometry tick, their wheels in another at every ``wheel_every``-th. With ``sync_publish`` the sim thread writes each message to its subscribers' sockets
-    itself (rospy's queue_size=None): rospy's queued mode hands every message to a writer thread
+    TFMessage per odometry tick, their wheels in another at every ``wheel_every``-th. With
+    ``sync_publish`` the sim thread writes each message to its subscribers' sockets itself (rospy's queue_size=None): rospy's queued mode hands every message to a writer thread
     per connection and yields to it (time.sleep(0)), about 100 us per message against 25 us."""
 
     def __init__(self, params: SimParams, sim):
@@ -164,7 +163,7 @@ class SimNode:
         self.contacts_pub = rospy.Publisher("~contacts", DiagnosticArray, queue_size=10, latch=True)
         frames = read_frames(params.urdf)
         self.io = {n: _RobotIO(n, params, sim.lidar, frames) for n in sim.robot_names}
-        # one TFMessage for every robot's map -> odom, odom -> base_footprint and wheels, filled in place
+        # one TFMessage for every robot's map -> odom and odom -> base_footprint, one for the wheels, filled in place
         self._tf = TFMessage([t for n in sim.robot_names for t in self.io[n].transforms(params.publish_map_tf)])
         self._tf_wheels = TFMessage([t for n in sim.robot_names for t in self.io[n].tf_wheels])
         self.wheel_every = max(1, int(round(params.odom_rate / params.wheel_tf_rate)))
@@ -320,11 +319,9 @@ class SimNode:
 
     def publish(self, state) -> None:
         t = state.time
-        stamp = None
+        stamp = stamp_of(t) if state.odom_tick or state.scan_tick else None
         if state.scan_tick or self.steps % self.clock_every == 0 or self.steps == 1:
             self._publish_clock(t)  # first at one control period: never time 0
-        if state.odom_tick or state.scan_tick:
-            stamp = stamp_of(t)
         if state.odom_tick:
             for r in state.robots:
                 self._publish_odom(r, stamp)
