@@ -2,7 +2,8 @@
 """rostest: at rtf 0 the simulator waits for a driven robot's next cmd_vel (lockstep). After one
 non-zero command and silence, /clock stands still (the lag, 0.06 s, is long spent) for the rest of
 that wall second, well within the 2 s timeout; a zero command lets it run free again, and so does a
-controller that leaves."""
+controller that leaves. A mapper that reports on /r1/scan_mapped holds each scan until it is done
+with the previous one, and holds nothing once it is gone."""
 import time
 import unittest
 
@@ -10,6 +11,8 @@ import rospy
 import rostest
 from geometry_msgs.msg import Twist
 from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import LaserScan
+from std_msgs.msg import Header
 
 
 class SimLockstepTest(unittest.TestCase):
@@ -63,6 +66,35 @@ class SimLockstepTest(unittest.TestCase):
         pub.unregister()
         time.sleep(0.5)
         self.assertGreater(self.advance(0.5), 2.0, "a disconnected controller still holds the clock")
+
+    def test_a_mapper_holds_each_scan_until_it_is_done_with_the_last_and_nothing_once_gone(self):
+        pub = rospy.Publisher("/r1/scan_mapped", Header, queue_size=10)
+        deadline = time.time() + 20
+        while pub.get_num_connections() == 0 and time.time() < deadline:
+            time.sleep(0.05)
+        self.assertGreater(pub.get_num_connections(), 0, "the simulator does not subscribe /r1/scan_mapped")
+        state = {"answer": False, "last": None}
+
+        def on_scan(msg):
+            state["last"] = msg.header
+            if state["answer"]:
+                pub.publish(msg.header)
+        sub = rospy.Subscriber("/r1/scan", LaserScan, on_scan, queue_size=10)
+        while state["last"] is None and time.time() < deadline:
+            time.sleep(0.05)
+        pub.publish(state["last"])                 # done with one scan, then silent: followed from now on
+        time.sleep(0.3)
+        self.assertLess(self.advance(0.7), 0.25, "the clock ran more than a scan period past the mapper")
+        state["answer"] = True                     # a mapper that keeps up
+        pub.publish(state["last"])
+        self.assertGreater(self.advance(0.7), 1.0, "a mapper that answers every scan still holds the clock")
+        state["answer"] = False
+        time.sleep(0.3)
+        self.assertLess(self.advance(0.7), 0.25, "the clock ran on without the mapper")
+        pub.unregister()                           # the mapper left
+        time.sleep(0.5)
+        self.assertGreater(self.advance(0.5), 2.0, "a mapper that left still holds the clock")
+        sub.unregister()
 
 
 if __name__ == "__main__":

@@ -1,8 +1,8 @@
-"""Lockstep at rtf 0: which driven robots hold the simulation, and what a timeout does."""
+"""Lockstep at rtf 0: which driven robots and which mapper hold the simulation, and what a timeout does."""
 import threading
 import time
 
-from path_planning.sim.lockstep import Lockstep
+from path_planning.sim.lockstep import Lockstep, MapperLockstep, hold
 
 
 def test_a_driven_robot_holds_the_sim_its_lag_after_its_last_command():
@@ -39,7 +39,7 @@ def test_a_timeout_doubles_the_lag_up_to_the_cap_then_lets_go_and_a_stop_resets_
 def _waiter(ls, t, cond, timeout=2.0, connected=lambda n: True, stop=lambda: False):
     warned = []
     t0 = time.monotonic()
-    ls.wait(t, cond, timeout, connected, stop, warned.append)
+    hold(ls, t, cond, timeout, connected, stop, warned.append)
     return time.monotonic() - t0, warned
 
 
@@ -83,3 +83,51 @@ def test_wait_lets_go_of_a_robot_whose_controller_left_and_stops_on_request():
     ls.command("r1", 1.0, 0.2, 0.0)
     took, _ = _waiter(ls, 1.1, cond, stop=lambda: True)
     assert took < 0.01 and ls.late(1.1) == ["r1"]
+
+
+def test_the_mapper_holds_the_next_scan_until_it_is_done_with_the_last():
+    ml = MapperLockstep(["r1", "r2"], period=0.2)
+    ml.published("r1", 1.0)
+    assert ml.late(1.2) == []                       # no report yet: an absent mapper holds nothing
+    ml.mapped("r1", 0.8)
+    assert ml.late(1.19) == [] and ml.late(1.2) == ["r1"]
+    ml.mapped("r1", 1.0)
+    assert ml.late(1.2) == []
+    ml.published("r1", 1.2)
+    ml.release("r1")                                # the mapper left
+    assert ml.late(1.4) == []
+
+
+def test_a_mapper_timeout_runs_on_until_it_catches_up_with_the_scan_that_was_due():
+    ml = MapperLockstep(["r1"], period=0.2)
+    ml.mapped("r1", 0.8)
+    ml.published("r1", 1.0)
+    msg = ml.timed_out("r1")
+    assert msg.startswith("r1: the mapper is not done with its scan at t=1.00 s (last done 0.80 s)")
+    ml.published("r1", 1.2)
+    assert ml.late(1.4) == []                       # waived
+    ml.mapped("r1", 1.0)                            # caught up with the scan that was due: held again
+    assert ml.late(1.4) == ["r1"]
+
+
+def test_hold_waits_for_the_mapper_from_another_thread_and_lets_go_when_it_leaves():
+    cond = threading.Condition()
+    ml = MapperLockstep(["r1"], period=0.2)
+    ml.mapped("r1", 0.8)
+    ml.published("r1", 1.0)
+
+    def later():
+        time.sleep(0.2)
+        with cond:
+            ml.mapped("r1", 1.0)
+            cond.notify()
+    threading.Thread(target=later).start()
+    took, warned = _waiter(ml, 1.2, cond)
+    assert 0.15 < took < 0.5 and not warned
+    ml.published("r1", 1.2)
+    took, warned = _waiter(ml, 1.4, cond, timeout=0.1)
+    assert 0.09 < took < 0.5 and len(warned) == 1 and "runs on without it" in warned[0]
+    ml.mapped("r1", 1.2)
+    ml.published("r1", 1.4)
+    took, warned = _waiter(ml, 1.6, cond, connected=lambda n: False)
+    assert took < 0.01 and not warned and ml.late(1.6) == []

@@ -10,12 +10,19 @@ that returned nothing clears that far (open space becomes known; exploration nee
 ``~relocalize`` and ``~max_untrusted_distance``: :class:`MapperConfig`'s (a robot without a trusted
 match for that distance is lost: its scans go in provisionally until it relocalizes against the map
 without them; the mapper logs both as warnings).
+``/<robot>/scan_mapped`` (std_msgs/Header, per scan: the header of the last scan it is done with,
+mapped or skipped; stamp 0 as its first scan comes in): the simulator at rtf 0 waits for it before the next scan, so none is dropped
+while the mapper is busy. Scans it missed (a gap of more than one ``scan_time`` between stamps) and
+skipped (no transform) are warnings; latched ``~scans`` (std_msgs/String, JSON, with each /map):
+per robot the scans ``mapped``, ``missed`` and ``skipped`` so far.
 """
 from __future__ import annotations
 
+import json
 import math
 import sys
 import threading
+import time
 
 import numpy as np
 import rospy
@@ -24,6 +31,7 @@ from geometry_msgs.msg import PoseStamped, TransformStamped
 from nav_msgs.msg import MapMetaData
 from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 from sensor_msgs.msg import LaserScan
+from std_msgs.msg import Header, String
 
 from path_planning.errors import ParamError, PathPlanningError, report
 from path_planning.geometry import compose, inverse
@@ -32,6 +40,8 @@ from path_planning.ros.conversions import pose2d_of, set_yaw
 from path_planning.ros.fleet_peers import fleet_names
 from path_planning.ros.map_msgs import metadata, to_msg
 from path_planning.ros.faults import init_node
+
+TF_WAIT = 0.5   # s of wall time a scan waits for its transform
 
 
 def _flag(value) -> bool:
@@ -77,6 +87,10 @@ class MapperNode:
         self.map_pub = rospy.Publisher("/map", OccupancyGridMsg, queue_size=1, latch=True)
         self.meta_pub = rospy.Publisher("/map_metadata", MapMetaData, queue_size=1, latch=True)
         self.pose_pubs = {r: rospy.Publisher(f"/{r}/mapped_pose", PoseStamped, queue_size=5) for r in self.robots}
+        self.done_pubs = {r: rospy.Publisher(f"/{r}/scan_mapped", Header, queue_size=5) for r in self.robots}
+        self.counts_pub = rospy.Publisher("~scans", String, queue_size=1, latch=True)
+        self.counts = {r: {"mapped": 0, "missed": 0, "skipped": 0} for r in self.robots}
+        self.last_stamp = {}
         self.dirty = False
         self.last_map = rospy.Time(0)
         for r in self.robots:
@@ -90,15 +104,45 @@ class MapperNode:
                       "publishing" if self.publish_tf else "not publishing")
 
     def on_scan(self, scan: LaserScan, robot: str) -> None:
+        if robot not in self.last_stamp:   # the first scan takes long: "done with none yet" lets the
+            self.done_pubs[robot].publish(Header())   # simulator wait for it and not run on meanwhile
+        self._count_missed(scan, robot)
+        try:
+            pose = self._map_scan(scan, robot)
+        finally:
+            self.done_pubs[robot].publish(scan.header)
+        if pose is None:
+            return
+        msg = PoseStamped()
+        msg.header.stamp, msg.header.frame_id = scan.header.stamp, self.map_frame
+        msg.pose.position.x, msg.pose.position.y = pose[0], pose[1]
+        set_yaw(msg.pose.orientation, pose[2])
+        self.pose_pubs[robot].publish(msg)
+
+    def _count_missed(self, scan: LaserScan, robot: str) -> None:
+        """Scans that never reached the callback (rospy's queue of one dropped them while the mapper
+        was busy): counted from the gap to the previous stamp, and warned."""
+        t = scan.header.stamp.to_sec()
+        last, self.last_stamp[robot] = self.last_stamp.get(robot), t
+        if last is None or not scan.scan_time > 0 or t <= last:
+            return
+        missed = int(round((t - last) / scan.scan_time)) - 1
+        if missed > 0:
+            self.counts[robot]["missed"] += missed
+            rospy.logwarn("%s mapper: %d scan(s) missed between t=%.2f and %.2f s (%d so far): they are not mapped",
+                          robot, missed, last, t, self.counts[robot]["missed"])
+
+    def _map_scan(self, scan: LaserScan, robot: str):
+        """The scan into the map; its corrected base pose, or None when it was skipped."""
         odom_frame = f"{robot}/odom" if self.pose_frame == "odom" else self.map_frame
         try:
-            odom_scan = self.buffer.lookup_transform(odom_frame, scan.header.frame_id, scan.header.stamp,
-                                                     rospy.Duration(0.5))
-            base_scan = self.buffer.lookup_transform(f"{robot}/base_footprint", scan.header.frame_id,
-                                                     rospy.Time(0), rospy.Duration(0.5))
+            odom_scan = self._lookup(odom_frame, scan.header.frame_id, scan.header.stamp)
+            base_scan = self._lookup(f"{robot}/base_footprint", scan.header.frame_id, rospy.Time(0))
         except (tf2_ros.LookupException, tf2_ros.ExtrapolationException, tf2_ros.ConnectivityException) as exc:
-            rospy.logwarn_throttle(5.0, "%s mapper: scan skipped, no transform: %s", robot, exc)
-            return
+            self.counts[robot]["skipped"] += 1
+            rospy.logwarn_throttle(5.0, "%s mapper: scan skipped, no transform (%d so far): %s", robot,
+                                   self.counts[robot]["skipped"], exc)
+            return None
         offset = pose2d_of(base_scan)
         odom_base = compose(pose2d_of(odom_scan), inverse(offset))
         ranges = np.asarray(scan.ranges, dtype=float)
@@ -107,12 +151,23 @@ class MapperNode:
             if robot not in self.mapper.robots:
                 self.mapper.add_robot(robot, scan_offset=offset)
             pose = self.mapper.add_scan(robot, odom_base, ranges, angles, scan.range_min, scan.range_max)
+            self.counts[robot]["mapped"] += 1
             self.dirty = True
-        msg = PoseStamped()
-        msg.header.stamp, msg.header.frame_id = scan.header.stamp, self.map_frame
-        msg.pose.position.x, msg.pose.position.y = pose[0], pose[1]
-        set_yaw(msg.pose.orientation, pose[2])
-        self.pose_pubs[robot].publish(msg)
+        return pose
+
+    def _lookup(self, target: str, source: str, stamp):
+        """tf ``target → source`` at ``stamp``, waiting up to ``TF_WAIT`` s of *wall* time for it: the
+        simulator publishes a scan's transform before the scan, so it is in this process already or
+        about to be read; at rtf 0 the simulator holds /clock until this scan is done, so a wait in
+        sim time (tf2_ros's timeout) would not end."""
+        deadline = time.monotonic() + TF_WAIT
+        while True:
+            try:
+                return self.buffer.lookup_transform(target, source, stamp)
+            except (tf2_ros.LookupException, tf2_ros.ExtrapolationException, tf2_ros.ConnectivityException):
+                if time.monotonic() > deadline:
+                    raise
+                time.sleep(0.002)
 
     def publish_map(self, _event=None) -> None:
         with self.lock:
@@ -121,7 +176,9 @@ class MapperNode:
             grid = self.mapper.grid.to_grid(self.map_frame)
             self.dirty = False
             tracks = {n: (t.accepted, t.scans) for n, t in self.mapper.robots.items()}
+            counts = json.dumps(self.counts, sort_keys=True)
         stamp = rospy.Time.now()
+        self.counts_pub.publish(String(counts))
         self.map_pub.publish(to_msg(grid, stamp))
         self.meta_pub.publish(metadata(grid, stamp))
         known = np.count_nonzero(grid.data >= 0) * grid.resolution ** 2

@@ -18,7 +18,8 @@ without one) and ``/rX/initialpose`` (rviz's 2D Pose Estimate teleports the robo
 layers do; service ``~add_box`` (path_planning/AddBox, for tests, scripts and the menu) drops one and
 answers with its name or why not, then publishes the point on ``/clicked_point`` for the planners. Contacts: ``~contacts``
 (diagnostic_msgs/DiagnosticArray, latched, one status per robot with its running count).
-At ``rtf`` 0 the loop runs in lockstep with the robots' controllers (``sim/lockstep.py``).
+At ``rtf`` 0 the loop runs in lockstep with the robots' controllers and with a mapper that reports on
+``/rX/scan_mapped`` (std_msgs/Header: the last scan it is done with; ``sim/lockstep.py``).
 """
 from __future__ import annotations
 
@@ -34,6 +35,7 @@ from geometry_msgs.msg import PointStamped, PoseWithCovarianceStamped, Transform
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState, LaserScan
+from std_msgs.msg import Header
 from std_srvs.srv import Empty, EmptyResponse
 from tf2_msgs.msg import TFMessage
 
@@ -47,7 +49,7 @@ except ImportError as exc:   # a checkout newer than its build
 from path_planning.ros.conversions import set_yaw, stamp_of, yaw_of
 from path_planning.ros.faults import init_node
 from path_planning.ros.topics import publisher
-from path_planning.sim.lockstep import Lockstep
+from path_planning.sim.lockstep import Lockstep, MapperLockstep, hold
 from path_planning.sim.params import SimParams, resolve_paths, robots_to_list
 from path_planning.sim.robot import LEFT_JOINT, RIGHT_JOINT, LinkFrame, Pose2D, read_frames
 from path_planning.world import load_world
@@ -155,6 +157,11 @@ class SimNode:
         # at rtf 0, hold the simulation for driven robots' next commands (sim/lockstep.py)
         self.lockstep = (Lockstep(sim.robot_names, params.lockstep_lag)
                          if params.rtf == 0 and params.lockstep_lag > 0 else None)
+        # ... and each scan for the mapper to be done with the robot's previous one
+        self.mapper_lock = (MapperLockstep(sim.robot_names, 1.0 / params.lidar_rate)
+                            if params.rtf == 0 and params.mapper_timeout > 0 else None)
+        self._mapped_subs = {n: rospy.Subscriber(f"/{n}/scan_mapped", Header, self._on_scan_mapped, callback_args=n,
+                                                 queue_size=10) for n in sim.robot_names} if self.mapper_lock else {}
         self._commands: Dict[str, Tuple[float, float]] = {}
         self._requests: "collections.deque" = collections.deque()  # append/popleft are thread-safe
         sync = params.sync_publish
@@ -184,6 +191,9 @@ class SimNode:
         self._clock = Clock()
         self.steps = 0
         self._publish_contacts(None, 0.0)
+        if self.mapper_lock:
+            rospy.loginfo("sim: lockstep with a mapper reporting on /rX/scan_mapped: each scan waits until it is "
+                          "done with the robot's previous one (up to %g s of wall time)", params.mapper_timeout)
         rospy.loginfo("sim: %d robot(s) %s in %s (%d walls), rtf %s%s, physics %.0f Hz, odom %.0f Hz "
                       "(wheel tf %.0f Hz), lidar %.0f Hz, /clock %.0f Hz (%s publishing); map -> rX/odom is perfect localization",
                       len(sim.robot_names), robots_to_list(params.robots), sim.world.source,
@@ -200,6 +210,11 @@ class SimNode:
             if self.lockstep is not None:
                 self.lockstep.command(name, self.sim.time, msg.linear.x, msg.angular.z)
                 self._lock.notify()
+
+    def _on_scan_mapped(self, msg: Header, name: str) -> None:
+        with self._lock:
+            self.mapper_lock.mapped(name, msg.stamp.to_sec())
+            self._lock.notify()
 
     def _on_initialpose(self, msg: PoseWithCovarianceStamped, name: str) -> None:
         frame = msg.header.frame_id.lstrip("/")
@@ -286,6 +301,8 @@ class SimNode:
                     commands, self._commands = self._commands, {}
             state = self.sim.step(commands)
             self.steps += 1
+            if self.mapper_lock is not None and state.scan_tick:
+                self._hold_mapper(state.time)
             self.publish(state)
             if self.lockstep is not None:
                 self._hold(state.time)
@@ -308,6 +325,22 @@ class SimNode:
                            connected=lambda n: self._cmd_subs[n].get_num_connections() > 0,
                            stop=lambda: rospy.is_shutdown() or bool(self._requests),
                            warn=lambda s: rospy.logwarn("sim: %s", s))
+
+    def _hold_mapper(self, t: float) -> None:
+        """Lockstep with the mapper: before the scans at sim time ``t`` go out, wait until it is done
+        with each robot's previous one (/clock says ``t`` first, so a tf lookup waiting in sim time
+        ends), then record them as sent (before they are: a fast reply is not lost)."""
+        with self._lock:
+            late = self.mapper_lock.late(t)
+        if late:
+            self._publish_clock(t)
+            hold(self.mapper_lock, t, self._lock, self.params.mapper_timeout,
+                 connected=lambda n: self._mapped_subs[n].get_num_connections() > 0,
+                 stop=lambda: rospy.is_shutdown() or bool(self._requests),
+                 warn=lambda s: rospy.logwarn("sim: %s", s))
+        with self._lock:
+            for n in self.sim.robot_names:
+                self.mapper_lock.published(n, t)
 
     def _publish_clock(self, t: float):
         """Publish /clock at ``t`` unless it already says so; the stamp."""

@@ -8,16 +8,18 @@ next one arrives. A robot at rest, or whose controller went away, holds nothing.
 
 No controller rate is configured here: a controller slower than ``lag`` makes the wait time out
 (``timeout`` s of wall time), which doubles that robot's lag (up to ``max_lag``, then it holds nothing)
-and says so; the lag is back to ``lag`` once the robot is told to stop. ROS-free:
-the simulator node calls ``command`` from its callbacks (under a lock) and ``late`` / ``wait`` from
-its loop.
+and says so; the lag is back to ``lag`` once the robot is told to stop. ``MapperLockstep`` does the
+same for a mapper's scans (one scan period at most). ROS-free: the simulator node calls ``command``
+/ ``mapped`` from its callbacks (under a lock) and ``late`` / ``hold`` from its loop.
 """
 from __future__ import annotations
 
 import threading
 import time
 from dataclasses import dataclass
-from typing import Callable, Dict, List
+from typing import Callable, Dict, List, Optional
+
+_EPS = 1e-6   # s: stamps compared as sent (stamp_of rounds to ns)
 
 
 @dataclass
@@ -64,27 +66,87 @@ class Lockstep:
              stop: Callable[[], bool], warn: Callable[[str], None]) -> None:
         """Block until no driven robot is late at sim time ``t``: its command came (``command`` is
         called under ``cond``, which it notifies), its controller left (``connected`` false), or
-        ``timeout`` s of wall time passed for it (``timed_out``, told to ``warn``); ``stop`` true
-        ends the wait. Lateness is checked under ``cond`` before every wait, so a command that came
-        while the caller published /clock is not waited for (a lost wake-up: one hold in a hundred
-        took a whole 50 ms slice, and holds were most of a two-robot run's wall time)."""
-        deadline = time.monotonic() + timeout
-        while not stop():
-            with cond:
-                late = self.late(t)
+        ``timeout`` s of wall time passed for it (``timed_out``, told to ``warn``); see ``hold``."""
+        hold(self, t, cond, timeout, connected, stop, warn)
+
+
+class MapperLockstep:
+    """Lockstep with a mapper: at a scan tick the simulator holds until the mapper is done with
+    each robot's previous scan, so it never runs more than one scan period ahead of the mapping and
+    no scan is dropped because the mapper was busy (a relocalization takes seconds).
+
+    The mapper tells which scan it is done with (``mapped``: the stamp of the last scan it
+    integrated or skipped, per robot); the simulator tells which it published (``published``). A
+    robot is followed from the mapper's first report on: a mapper that is absent, does not map that
+    robot or went away (``release``) holds nothing. A wait that times out lets the simulation run on
+    for that robot (warned) until the mapper reports the scan that was due, then holds again.
+    """
+
+    def __init__(self, names, period: float):
+        self.period = period                                   # s of sim time between scans
+        self._sent: Dict[str, Optional[float]] = {n: None for n in names}    # last scan published
+        self._done: Dict[str, Optional[float]] = {n: None for n in names}    # None: not followed
+        self._waived: Dict[str, Optional[float]] = {n: None for n in names}  # timed out: until this scan
+
+    def published(self, name: str, t: float) -> None:
+        """The simulator published ``name``'s scan stamped ``t``."""
+        self._sent[name] = t
+
+    def mapped(self, name: str, t: float) -> None:
+        """The mapper is done with ``name``'s scan stamped ``t`` (call under the wait's condition and
+        notify it)."""
+        done = self._done[name]
+        self._done[name] = t if done is None else max(done, t)
+        waived = self._waived[name]
+        if waived is not None and t >= waived - _EPS:
+            self._waived[name] = None
+
+    def release(self, name: str) -> None:
+        """The mapper left: hold nothing for ``name`` until its next report."""
+        self._done[name] = None
+        self._waived[name] = None
+
+    def late(self, t: float) -> List[str]:
+        """The followed robots whose mapper has not finished their last scan when the next is due
+        at sim time ``t``."""
+        return [n for n, done in self._done.items()
+                if done is not None and self._waived[n] is None and self._sent[n] is not None
+                and done < self._sent[n] - _EPS and t >= self._sent[n] + self.period - _EPS]
+
+    def timed_out(self, name: str) -> str:
+        """The wait for ``name``'s mapper timed out: run on without it until it is done with the scan
+        it was due to finish; what happened."""
+        self._waived[name] = self._sent[name]
+        return (f"{name}: the mapper is not done with its scan at t={self._sent[name]:.2f} s (last done "
+                f"{self._done[name]:.2f} s): the simulator runs on without it until it catches up; "
+                f"scans it misses meanwhile are not mapped")
+
+
+def hold(who, t: float, cond: threading.Condition, timeout: float, connected: Callable[[str], bool],
+         stop: Callable[[], bool], warn: Callable[[str], None]) -> None:
+    """Block until ``who`` (a Lockstep or MapperLockstep) has no one late at sim time ``t``: the
+    awaited message came (recorded under ``cond``, which is notified), its sender left (``connected``
+    false: ``release``), or ``timeout`` s of wall time passed (``timed_out``, told to ``warn``);
+    ``stop`` true ends the wait. Lateness is checked under ``cond`` before every wait, so a message
+    that came while the caller published /clock is not waited for (a lost wake-up: one hold in a
+    hundred took a whole 50 ms slice, and holds were most of a two-robot run's wall time)."""
+    deadline = time.monotonic() + timeout
+    while not stop():
+        with cond:
+            late = who.late(t)
+        if not late:
+            return
+        gone = [n for n in late if not connected(n)]
+        with cond:
+            for n in gone:
+                who.release(n)
+            late = who.late(t)
             if not late:
                 return
-            gone = [n for n in late if not connected(n)]
-            with cond:
-                for n in gone:
-                    self.release(n)
-                late = self.late(t)
-                if not late:
-                    return
-                left = deadline - time.monotonic()
-                if left <= 0:
-                    for n in late:
-                        warn(self.timed_out(n))
-                    deadline = time.monotonic() + timeout
-                    continue
-                cond.wait(min(left, 0.05))
+            left = deadline - time.monotonic()
+            if left <= 0:
+                for n in late:
+                    warn(who.timed_out(n))
+                deadline = time.monotonic() + timeout
+                continue
+            cond.wait(min(left, 0.05))

@@ -41,6 +41,10 @@ class SimParams:
     lockstep_lag: float = 0.06            # s of sim time: at rtf 0, a driven robot holds the simulation this
                                           #   long after its last cmd_vel until the next (sim/lockstep.py); 0: off
     lockstep_timeout: float = 2.0         # s of wall time: a hold longer than this doubles that robot's lag
+    mapper_timeout: float = 30.0          # s of wall time: at rtf 0 each scan waits until a mapper that reports
+                                          #   on /rX/scan_mapped is done with that robot's previous one (a
+                                          #   relocalization takes seconds); longer, the simulator runs on for
+                                          #   that robot until the mapper catches up (warned); 0: never wait for it
     gui: bool = False                     # open the pybullet window instead of DIRECT mode
     physics_rate: float = 240.0           # Hz, physics steps per simulated second
     solver_iterations: int = 20           # pybullet constraint solver iterations per step
@@ -83,7 +87,7 @@ class SimParams:
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0):
                 raise ParamError(f"parameter '{name}' must be a positive number, got {v!r}")
-        for name in ("rtf", "lidar_noise", "odom_noise", "wheel_friction", "lockstep_lag"):
+        for name in ("rtf", "lidar_noise", "odom_noise", "wheel_friction", "lockstep_lag", "mapper_timeout"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0):
                 raise ParamError(f"parameter '{name}' must be a number >= 0, got {v!r}")

@@ -1,0 +1,43 @@
+#!/usr/bin/python3
+"""rostest: at rtf 0 the mapper maps every scan. For ``~sim_time`` s of exploration, every scan
+stamp the test sees on /ROBOT/scan from the mapper's first report on comes back on
+/ROBOT/scan_mapped, and the mapper's own counts (``/mapper/scans``) have none missed or skipped.
+With the simulator not waiting for the mapper (``/sim/mapper_timeout`` 0) both fail: about a scan in
+three is missed."""
+import json
+import unittest
+
+import rospy
+import rostest
+from sensor_msgs.msg import LaserScan
+from std_msgs.msg import Header, String
+
+
+class MappingLockstepTest(unittest.TestCase):
+    def test_the_mapper_maps_every_scan(self):
+        robots = rospy.get_param("~robots")
+        sent = {r: [] for r in robots}
+        done = {r: [] for r in robots}
+        subs = [rospy.Subscriber(f"/{r}/scan", LaserScan, lambda m, r=r: sent[r].append(m.header.stamp.to_nsec()),
+                                 queue_size=100) for r in robots]
+        subs += [rospy.Subscriber(f"/{r}/scan_mapped", Header, lambda m, r=r: done[r].append(m.stamp.to_nsec()),
+                                  queue_size=100) for r in robots]
+        for r in robots:
+            rospy.wait_for_message(f"/{r}/scan_mapped", Header, timeout=60)
+        t_end = rospy.get_time() + rospy.get_param("~sim_time")
+        while not rospy.is_shutdown() and rospy.get_time() < t_end:
+            rospy.sleep(1.0)
+        for s in subs:
+            s.unregister()
+        counts = json.loads(rospy.wait_for_message("/mapper/scans", String, timeout=30).data)
+        for r in robots:
+            mapped = set(done[r])
+            seen = [t for t in sent[r] if min(mapped) <= t <= max(mapped)]
+            self.assertGreater(len(seen), 0.9 * 5.0 * rospy.get_param("~sim_time"), f"{r}: scans seen")
+            self.assertEqual([t * 1e-9 for t in seen if t not in mapped], [], f"{r}: scans the mapper never finished")
+            self.assertEqual((counts[r]["missed"], counts[r]["skipped"]), (0, 0), f"{r}: {counts[r]}")
+
+
+if __name__ == "__main__":
+    rospy.init_node("test_mapping_lockstep")
+    rostest.rosrun("path_planning", "test_mapping_lockstep", MappingLockstepTest)
