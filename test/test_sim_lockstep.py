@@ -36,12 +36,13 @@ class SimLockstepTest(unittest.TestCase):
         time.sleep(wall)
         return self.clock - t0
 
-    def publisher(self):
-        pub = rospy.Publisher("/r1/cmd_vel", Twist, queue_size=1)
+    def publisher(self, topic="/r1/cmd_vel", kind=Twist):
+        """A publisher on ``topic`` once the simulator subscribes it."""
+        pub = rospy.Publisher(topic, kind, queue_size=10)
         deadline = time.time() + 20
         while pub.get_num_connections() == 0 and time.time() < deadline:
             time.sleep(0.05)
-        self.assertGreater(pub.get_num_connections(), 0, "the simulator does not subscribe /r1/cmd_vel")
+        self.assertGreater(pub.get_num_connections(), 0, f"the simulator does not subscribe {topic}")
         return pub
 
     def drive_once(self, pub) -> float:
@@ -68,11 +69,8 @@ class SimLockstepTest(unittest.TestCase):
         self.assertGreater(self.advance(0.5), 2.0, "a disconnected controller still holds the clock")
 
     def test_a_mapper_holds_each_scan_until_it_is_done_with_the_last_and_nothing_once_gone(self):
-        pub = rospy.Publisher("/r1/scan_mapped", Header, queue_size=10)
+        pub = self.publisher("/r1/scan_mapped", Header)
         deadline = time.time() + 20
-        while pub.get_num_connections() == 0 and time.time() < deadline:
-            time.sleep(0.05)
-        self.assertGreater(pub.get_num_connections(), 0, "the simulator does not subscribe /r1/scan_mapped")
         state = {"answer": False, "last": None}
 
         def on_scan(msg):

@@ -159,7 +159,7 @@ class SimNode:
                          if params.rtf == 0 and params.lockstep_lag > 0 else None)
         # ... and each scan for the mapper to be done with the robot's previous one
         self.mapper_lock = (MapperLockstep(sim.robot_names, 1.0 / params.lidar_rate)
-                            if params.rtf == 0 and params.mapper_timeout > 0 else None)
+                            if self.lockstep is not None and params.mapper_timeout > 0 else None)
         self._mapped_subs = {n: rospy.Subscriber(f"/{n}/scan_mapped", Header, self._on_scan_mapped, callback_args=n,
                                                  queue_size=10) for n in sim.robot_names} if self.mapper_lock else {}
         self._commands: Dict[str, Tuple[float, float]] = {}

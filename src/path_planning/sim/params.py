@@ -44,7 +44,7 @@ class SimParams:
     mapper_timeout: float = 30.0          # s of wall time: at rtf 0 each scan waits until a mapper that reports
                                           #   on /rX/scan_mapped is done with that robot's previous one (a
                                           #   relocalization takes seconds); longer, the simulator runs on for
-                                          #   that robot until the mapper catches up (warned); 0: never wait for it
+                                          #   that robot until the mapper catches up (warned); 0 (or lockstep_lag 0): never wait for it
     gui: bool = False                     # open the pybullet window instead of DIRECT mode
     physics_rate: float = 240.0           # Hz, physics steps per simulated second
     solver_iterations: int = 20           # pybullet constraint solver iterations per step
