@@ -15,9 +15,9 @@ from path_planning.world import Box, World
 from test_mapping import ANGLES, R_MAX, R_MIN, SMALL, _room_map, room_world, scan
 
 
-def _relocalize(grid, world, true, guess):
+def _relocalize(grid, world, true, guess, reach=None):
     m = CorrelativeMatcher()
-    return m.relocalize(grid, guess, *m.end_points(scan(world, true), ANGLES, R_MIN, R_MAX))
+    return m.relocalize(grid, guess, *m.end_points(scan(world, true), ANGLES, R_MIN, R_MAX), reach=reach)
 
 
 def test_relocalize_recovers_a_30_degree_heading_error():
@@ -33,6 +33,19 @@ def test_relocalize_recovers_a_30_degree_heading_error():
     assert math.hypot(res.pose[0] - true[0], res.pose[1] - true[1]) < 0.06, res
     assert abs(res.pose[2] - true[2]) < 0.015, res
     assert res.score - res.runner_up >= CorrelativeMatcher().config.reloc_margin
+
+
+def test_a_wider_reach_finds_a_pose_beyond_the_default_window():
+    """A robot lost for long drifts farther than ``reloc_xy``: the mapper widens the search with the
+    distance lost (``reloc_growth``)."""
+    world = room_world()
+    g = _room_map(world, [(-2.0, -1.0, 0.0), (-1.5, 1.2, 1.0), (0.0, -1.2, 2.0)])
+    true = (-0.8, 0.2, 0.4)
+    guess = (true[0] + 0.8, true[1] - 0.5, true[2] + 0.1)
+    assert not _relocalize(g, world, true, guess)            # ±0.6 m
+    res = _relocalize(g, world, true, guess, reach=1.2)
+    assert res.accepted, res
+    assert math.hypot(res.pose[0] - true[0], res.pose[1] - true[1]) < 0.06, res
 
 
 def test_relocalize_refuses_an_ambiguous_or_unsupported_pose():
@@ -90,3 +103,7 @@ def test_mapper_parameters_are_checked():
         MapperConfig(max_untrusted_distance=0.0)
     with pytest.raises(ParamError, match="reloc_every"):
         MapperConfig(reloc_every=0)
+    with pytest.raises(ParamError, match="reloc_growth"):
+        MapperConfig(reloc_growth=-0.1)
+    with pytest.raises(ParamError, match="reloc_max_xy"):
+        MapperConfig(reloc_max_xy=math.nan)

@@ -15,7 +15,8 @@ LDS-01 sees nothing within its 3.5 m — or whose scan full of structure suddenl
 map is *lost*: its scans still go into the map (exploration and planning need them) but only
 provisionally, beside a copy of the map without them (the anchor). Every ``reloc_every`` scans its
 recent scans' end points are relocalized against the anchor with a wide correlative search
-(:meth:`CorrelativeMatcher.relocalize`); an unambiguous result takes the provisional walls out of
+(:meth:`CorrelativeMatcher.relocalize`, its window widening with the distance lost: back at walls it
+knew after a long loop the drift is past a metre); an unambiguous result takes the provisional walls out of
 the map and puts the provisional scans' hits back in, the correction spread over them where the
 drift grew. Both are logged as warnings. ROS-free.
 """
@@ -49,6 +50,8 @@ class MapperConfig:
                                      # (false: every scan is final at its matched pose)
     reloc_scans: int = 25            # it relocalizes the end points of its last this many scans ...
     reloc_every: int = 2             # ... every this many scans
+    reloc_growth: float = 0.05       # m of search window per m lost, beyond the matcher's reloc_xy ...
+    reloc_max_xy: float = 2.0        # ... up to this half width (odometry drifts with the distance)
     max_provisional_scans: int = 1500  # a robot lost this long keeps its scans as they are
     grid: GridSpec = GridSpec()
     model: SensorModel = SensorModel()
@@ -61,6 +64,9 @@ class MapperConfig:
         for name in ("reloc_scans", "reloc_every", "max_provisional_scans"):
             if not getattr(self, name) >= 1:
                 raise ParamError(f"mapper parameter '{name}' must be >= 1, got {getattr(self, name)!r}")
+        for name in ("reloc_growth", "reloc_max_xy"):
+            if not (math.isfinite(getattr(self, name)) and getattr(self, name) >= 0):
+                raise ParamError(f"mapper parameter '{name}' must be a number >= 0, got {getattr(self, name)!r}")
         if not self.trusted_points >= 1:
             raise ParamError(f"mapper parameter 'trusted_points' must be >= 1, got {self.trusted_points!r}")
 
@@ -199,7 +205,11 @@ class MultiRobotMapper:
             xs.append(rx + c * px - s * py)
             ys.append(ry + s * px + c * py)
             bs.append(ryaw + beam)
-        reloc = self.matcher.relocalize(t.anchor, pose, np.concatenate(xs), np.concatenate(ys), np.concatenate(bs))
+        cfg = self.config   # the window grows with the distance lost (the odometry drift grows with it)
+        reach = min(max(cfg.matcher.reloc_xy, cfg.reloc_growth * t.lost_distance),
+                    max(cfg.reloc_max_xy, cfg.matcher.reloc_xy))
+        reloc = self.matcher.relocalize(t.anchor, pose, np.concatenate(xs), np.concatenate(ys), np.concatenate(bs),
+                                        reach)
         if not reloc:
             return pose
         found = reloc.pose

@@ -53,7 +53,7 @@ class MatcherConfig:
     reloc_xy_cells: int = 2          # ... and translation step (cells); the best is then refined
     reloc_points: int = 160          # end points it scores (evenly subsampled from the recent scans')
     reloc_min_points: int = 40       # end points within 2σ of the map at the found pose, at least ...
-    reloc_min_inliers: float = 0.4   # ... and at least this share of them
+    reloc_min_inliers: float = 0.5   # ... and at least this share of them
     reloc_margin: float = 0.5        # nats per such end point the best pose must beat the best distinct one by
     reloc_distinct_xy: float = 0.15  # m: poses farther than this from the best (or ...
     reloc_distinct_yaw: float = 0.08  # rad: ... turned more than this) are distinct
@@ -189,8 +189,8 @@ class CorrelativeMatcher:
         return px, py, beam + scan_offset[2]
 
     def relocalize(self, grid: LogOddsGrid, guess: Sequence[float], px: np.ndarray, py: np.ndarray,
-                   beam: np.ndarray) -> RelocResult:
-        """Find the base pose within ``reloc_xy`` / ``reloc_yaw`` of ``guess`` that puts the end points
+                   beam: np.ndarray, reach: Optional[float] = None) -> RelocResult:
+        """Find the base pose within ``reach`` (default ``reloc_xy``) / ``reloc_yaw`` of ``guess`` that puts the end points
         (``px``, ``py`` in the base frame, beam directions ``beam``; several scans' at once give more
         structure) on the map, with no motion prior: every heading (``reloc_yaw_step``) × every
         one-cell shift scored exhaustively (each beam against cells hit from its direction at that
@@ -205,13 +205,14 @@ class CorrelativeMatcher:
         if px.size > cfg.reloc_points:
             k = np.linspace(0, px.size - 1, cfg.reloc_points).round().astype(int)
             px, py, beam = px[k], py[k], beam[k]
-        win = self._window(grid, guess, px, py, None, (math.inf, math.inf), cfg.reloc_xy, turn=True)
+        reach = cfg.reloc_xy if reach is None else reach
+        win = self._window(grid, guess, px, py, None, (math.inf, math.inf), reach, turn=True)
         if win is None:
             return RelocResult(guess, False, "no map around the end points")
         n_yaw = int(math.ceil(cfg.reloc_yaw / cfg.reloc_yaw_step))
         dyaw = cfg.reloc_yaw_step * np.arange(-n_yaw, n_yaw + 1)
         _, hp, wp = win.field.shape
-        n_xy = int(math.ceil(cfg.reloc_xy / win.res))
+        n_xy = int(math.ceil(reach / win.res))
         sh = np.arange(-n_xy, n_xy + 1, cfg.reloc_xy_cells)
         shift_y, shift_x = np.meshgrid(sh, sh, indexing="ij")
         shifts = (shift_y * wp + shift_x).ravel()
