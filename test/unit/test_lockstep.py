@@ -69,7 +69,7 @@ def test_wait_ends_on_the_next_command_from_another_thread_and_on_a_timeout():
             cond.notify()
     threading.Thread(target=later).start()
     took, warned = _waiter(ls, 1.06, cond)
-    assert 0.15 < took < 0.5 and not warned
+    assert 0.05 < took < 0.5 and not warned   # it waited (the thread slept from before t0)
     took, warned = _waiter(ls, 1.12, cond, timeout=0.1)   # no command comes: the lag doubles once
     assert 0.09 < took < 0.5 and warned == ["r1: no cmd_vel within 0.060 s of sim time: its lockstep lag is now 0.120 s"]
 
@@ -123,7 +123,7 @@ def test_hold_waits_for_the_mapper_from_another_thread_and_lets_go_when_it_leave
             cond.notify()
     threading.Thread(target=later).start()
     took, warned = _waiter(ml, 1.2, cond)
-    assert 0.15 < took < 0.5 and not warned
+    assert 0.05 < took < 0.5 and not warned   # it waited (the thread slept from before t0)
     ml.published("r1", 1.2)
     took, warned = _waiter(ml, 1.4, cond, timeout=0.1)
     assert 0.09 < took < 0.5 and len(warned) == 1 and "runs on without it" in warned[0]
