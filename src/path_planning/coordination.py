@@ -35,7 +35,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from path_planning.errors import ParamError
-from path_planning.geometry import closest_on_polyline, point_to_polyline
+from path_planning.geometry import nearest_on_polyline, point_to_polyline
 
 @dataclass(frozen=True)
 class CoordinationParams:
@@ -100,9 +100,11 @@ def remaining_path(path: np.ndarray, position: Sequence[float]) -> np.ndarray:
     path = np.asarray(path, dtype=float).reshape(-1, 2)
     if len(path) == 1:
         return path.copy()
-    closest, dist = closest_on_polyline(np.asarray(position[:2], dtype=float), path)
-    i = int(np.argmin(dist[0]))
-    return np.vstack([closest[0, i], path[i + 1:]])
+    i, x, y = nearest_on_polyline(np.asarray(position[:2], dtype=float), path)
+    out = np.empty((len(path) - i, 2))
+    out[0] = x, y
+    out[1:] = path[i + 1:]
+    return out
 
 
 def in_way(point: Sequence[float], peer: Peer, distance: float) -> bool:

@@ -54,11 +54,12 @@ def _on_segments(points, poly):
     return cx, cy, np.hypot(px - cx, py - cy)
 
 
-def closest_on_polyline(points, poly) -> Tuple[np.ndarray, np.ndarray]:
-    """For each of ``points`` (N, 2): the closest point of every segment of the polyline ``poly``
-    (K ≥ 2 points), shape (N, K-1, 2), and its distance, shape (N, K-1)."""
-    cx, cy, dist = _on_segments(points, poly)
-    return np.stack([cx, cy], axis=-1), dist
+def nearest_on_polyline(point, poly) -> Tuple[int, float, float]:
+    """(i, x, y): the point of the polyline ``poly`` (K ≥ 2 points) closest to ``point``, on its
+    segment i (the first of equally close ones)."""
+    cx, cy, dist = _on_segments(point, poly)
+    i = int(dist[0].argmin())
+    return i, float(cx[0, i]), float(cy[0, i])
 
 
 def point_to_polyline(points, poly) -> np.ndarray:

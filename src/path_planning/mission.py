@@ -97,6 +97,7 @@ class Mission:
         self.waited, self.starving = 0.0, False
         self.waiting_for: Optional[str] = None
         self._last_pose: Optional[np.ndarray] = None
+        self._remaining = None   # (follower, (x, y), its remaining path)
         self._plans = 0
         self._strikes: Dict[str, int] = {}
         self._around: Dict[str, object] = {}        # parked robots this goal's replans plan around
@@ -207,9 +208,13 @@ class Mission:
 
     # -- driving -------------------------------------------------------------------------------------
     def remaining(self, pose: Sequence[float]) -> np.ndarray:
-        """What this robot announces to the others: its remaining path, or its position when parked."""
+        """What this robot announces to the others: its remaining path, or its position when parked
+        (the tick's, reused by the node when the pose is the same: it is read, never written)."""
         if self.state == State.DRIVING and self.follower is not None:
-            return remaining_path(self.follower.path.points, pose)
+            at, held = (float(pose[0]), float(pose[1])), self._remaining
+            if held is None or held[0] is not self.follower or held[1] != at:
+                held = self._remaining = self.follower, at, remaining_path(self.follower.path.points, pose)
+            return held[2]
         return np.asarray(pose[:2], dtype=float).reshape(1, 2)
 
     def tick(self, pose: Sequence[float], peers: Dict[str, Peer], dt: float) -> Tick:
@@ -235,8 +240,8 @@ class Mission:
                 rec.driven_distance += float(np.hypot(*(pose[:2] - self._last_pose[:2])))
             rec.drive_time_s += dt
         self._last_pose = pose
-        d = self.coordinator.decide(pose, self.remaining(pose), peers, done=self.done, siding=self.siding,
-                                    starving=self.starving)
+        rest = self.remaining(pose)
+        d = self.coordinator.decide(pose, rest, peers, done=self.done, siding=self.siding, starving=self.starving)
         if d.give_way_to and self._give_way(pose, peers, d.give_way_to, out):
             return out
         if d.waiting_for != self.waiting_for and d.waiting_for is not None:
@@ -254,9 +259,10 @@ class Mission:
         if blocker is not None:
             self._resolve_deadlock(pose, peers, blocker, d.reason, out)
             return out
-        if self.layer.version != self._layer_seen and not self._check_layer(pose, out):
-            return out
-        rest = remaining_path(self.follower.path.points, pose)
+        if self.layer.version != self._layer_seen:
+            if not self._check_layer(pose, out):
+                return out
+            rest = self.remaining(pose)   # it may have replanned
         verdict = self.watchdog.update(float(np.sum(np.linalg.norm(np.diff(rest, axis=0), axis=1))), counted,
                                        waiting=d.scale == 0.0 or d.waiting_for is not None)
         if verdict != Verdict.OK and not self._recover(pose, verdict, out):

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from path_planning.geometry import (closest_on_polyline, compose, inverse, point_to_polyline, quaternion_to_yaw,
+from path_planning.geometry import (compose, inverse, nearest_on_polyline, point_to_polyline, quaternion_to_yaw,
                                     wrap_angle, yaw_to_quaternion)
 
 YAWS = np.linspace(-3 * math.pi, 3 * math.pi, 37)
@@ -41,8 +41,9 @@ def test_point_to_polyline():
     pts = np.array([[2.0, 1.0], [5.0, 1.5], [-3.0, -4.0], [4.0, 3.0]])
     assert np.allclose(point_to_polyline(pts, poly), [1.0, 1.0, 5.0, 0.0])
     assert np.allclose(point_to_polyline(pts[:1], poly[:1]), [math.sqrt(5)])
-    closest, dist = closest_on_polyline(pts[1], poly)
-    assert np.allclose(closest[0, 1], [4.0, 1.5]) and dist.shape == (1, 2)
+    assert nearest_on_polyline(pts[1], poly) == (1, 4.0, 1.5)
+    assert nearest_on_polyline(pts[0], poly) == (0, 2.0, 0.0)
+    assert nearest_on_polyline([4.0, 0.0], poly)[0] == 0   # a shared vertex: the first segment
 
 
 def test_message_round_trips():

@@ -35,6 +35,8 @@ from path_planning.control import ControllerParams
 from path_planning.coordination import CoordinationParams
 from path_planning.metrics import append_csv
 from path_planning.errors import ParamError, PathPlanningError, report
+from path_planning.geometry import quaternion_to_yaw
+from path_planning.latest_tree import LatestTree
 from path_planning.mission import Event, Mission, State, Tick
 from path_planning.obstacle_layer import ObstacleLayerParams
 from path_planning.params import PlannerParams, load_params
@@ -46,6 +48,7 @@ from path_planning.ros.faults import TimeGuard, init_node, revive_timer
 from path_planning.ros.fleet_peers import FleetPeers, fleet_robots
 from path_planning.ros.map_source import MapSource
 from path_planning.ros.move_base_server import MoveBaseServer
+from path_planning.ros.sim_rate import SimRate
 from path_planning.ros.topics import publisher
 from path_planning.watchdog import WatchdogParams
 from path_planning.world import build_world, package_root, parse_bounds
@@ -65,16 +68,38 @@ FRESH_WAIT = 0.25   # s of wall time a tick waits at most for its odometry trans
 
 
 class _TfListener(tf2_ros.TransformListener):
-    """A TransformListener that also sets ``arrived`` after each /tf message is in the buffer, so a
+    """A TransformListener that also keeps every frame's latest link in a :class:`LatestTree` (the
+    latest poses, without a tf2 lookup each) and sets ``arrived`` after each /tf message is in, so a
     tick waiting for its odometry wakes when it comes instead of polling."""
 
     def __init__(self, buffer):
         self.arrived = threading.Event()
+        self.latest = LatestTree()
         super().__init__(buffer)
+
+    def _keep(self, data, static: bool):
+        put = self.latest.set
+        for t in data.transforms:
+            tr, q = t.transform.translation, t.transform.rotation
+            put(t.header.frame_id, t.child_frame_id, None if static else t.header.stamp.to_sec(),
+                (tr.x, tr.y, quaternion_to_yaw(q.x, q.y, q.z, q.w)))
+
+    def check_for_reset(self):
+        """tf2's: a jump back in time clears the buffer; the tree too."""
+        with self.last_update_lock:
+            jumped = rospy.Time.now() < self.last_update
+        super().check_for_reset()
+        if jumped:
+            self.latest.clear()
 
     def callback(self, data):
         super().callback(data)
+        self._keep(data, static=False)
         self.arrived.set()
+
+    def static_callback(self, data):
+        super().static_callback(data)
+        self._keep(data, static=True)
 
 
 class PlannerNode:
@@ -121,7 +146,7 @@ class PlannerNode:
                                retries=int(rospy.get_param("~retries", 2)),
                                log=lambda s: rospy.loginfo(s), watchdog=watchdog, layer=layer)
         self.rate_hz = controller.rate
-        self.odom_frame, self.base_frame = f"{self.robot}/odom", f"{self.robot}/base_footprint"
+        self.base_frame = f"{self.robot}/base_footprint"
         self._stale_ticks = 0
 
         self.goal_param = rospy.get_param("~goal", None)
@@ -230,7 +255,15 @@ class PlannerNode:
     # -- poses ---------------------------------------------------------------------------------------------
     def pose_of(self, robot: str, frame: str = "base_footprint", stamp=None) -> Optional[np.ndarray]:
         """The pose of ``robot``'s ``frame`` in the map at ``stamp`` (default: the latest, None when
-        older than TF_STALE), None when missing."""
+        older than TF_STALE), None when missing. The latest comes from the listener's tree, tf2's
+        buffer answers the rest (and the latest when the tree cannot)."""
+        if stamp is None:
+            known = self.tf_listener.latest.pose(self.frame, f"{robot}/{frame}")
+            if known is not None:
+                pose, at = known
+                if at is not None and rospy.get_time() - at > TF_STALE:
+                    return None
+                return np.array(pose)
         try:   # the core lookup: Buffer.lookup_transform adds only a can_transform without timeout
             t = self.tf_buffer.lookup_transform_core(self.frame, f"{robot}/{frame}", stamp or _LATEST)
         except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
@@ -249,9 +282,8 @@ class PlannerNode:
         arrived = self.tf_listener.arrived
         while not rospy.is_shutdown():
             arrived.clear()
-            try:
-                stamp = self.tf_buffer.get_latest_common_time(self.odom_frame, self.base_frame).to_sec()
-            except tf2_ros.TransformException:
+            stamp = self.tf_listener.latest.stamp(self.base_frame)
+            if stamp is None:
                 return
             if now - stamp <= 1.0 / self.rate_hz:
                 return
@@ -401,6 +433,7 @@ class PlannerNode:
         where the robot now is (the same goal, replanned), or exit non-zero if tf does not return."""
         self._stop()
         self.tf_buffer.clear()
+        self.tf_listener.latest.clear()
         now = rospy.Time.now().to_sec()
         self.fleet.liveness.reset(now, time.monotonic())
         pose = self.wait_for_pose()
@@ -417,7 +450,7 @@ class PlannerNode:
         self._publish_reserved(pose)
         if self.goal_param is not None:
             self.start_goal(self.goal_param, pose)
-        rate = rospy.Rate(self.rate_hz)
+        rate = SimRate(self.rate_hz)
         guard = TimeGuard(self.robot, self._stop)
         last_reserved = last_tick = rospy.get_time()
         was_driving = stale = False
@@ -426,7 +459,7 @@ class PlannerNode:
             if guard.jumped_back(now):
                 self._resume_after_restart()
                 last_reserved = last_tick = rospy.get_time()
-                rate = rospy.Rate(self.rate_hz)
+                rate = SimRate(self.rate_hz)
                 continue
             dt, last_tick = max(now - last_tick, 0.0), now   # all of it: driving time in sim seconds
             # actionlib's status timer dies on a jump back in time, possibly after we resumed
