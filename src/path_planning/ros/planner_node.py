@@ -146,6 +146,7 @@ class PlannerNode:
                                retries=int(rospy.get_param("~retries", 2)),
                                log=lambda s: rospy.loginfo(s), watchdog=watchdog, layer=layer)
         self.rate_hz = controller.rate
+        self.parked_every = max(1, int(round(controller.rate / controller.parked_rate)))   # ticks
         self.base_frame = f"{self.robot}/base_footprint"
         self._stale_ticks = 0
 
@@ -418,12 +419,13 @@ class PlannerNode:
         msg, self._scan = self._scan, None
         if msg is None:
             return
-        sensor = self.pose_of(self.robot, "base_scan", msg.header.stamp)   # all poses when the scan was taken
-        others = [self.pose_of(other, stamp=msg.header.stamp) for other in peers]
-        if sensor is None or any(o is None for o in others):
+        sensor = self.pose_of(self.robot, "base_scan", msg.header.stamp)   # the laser when the scan was taken
+        if sensor is None:
             return
+        # the peers as this tick sees them: the scan is a tick or two old, a peer drives 2-4 cm
+        # meanwhile, well inside robot_radius's margin (0.2 m) over a Burger's half-size (0.11 m)
         new = self.mission.layer.add_scan(sensor, msg.ranges, msg.angle_min, msg.angle_increment,
-                                          others=[o[:2] for o in others])
+                                          others=[p.pose[:2] for p in peers.values()])
         if new:
             rospy.logdebug("%s: laser sees %d new obstacle cell(s) the world lacks, e.g. (%.2f, %.2f)", self.robot,
                           len(new), *new[0])
@@ -511,12 +513,19 @@ class PlannerNode:
             self.fleet.publish_status(self.mission)
             self._step_growth(now)
             was_driving = driving
-            self._sleep(rate)
+            if self.mission.resting:   # slower, but a goal wakes it at the next /clock
+                self._sleep(rate, self.parked_every, wake=self._has_work)
+            else:
+                self._sleep(rate)
+
+    def _has_work(self) -> bool:
+        """A goal (topic or action), a cancel or a dropped box waits for the loop."""
+        return self._pending_goal is not None or bool(self._clicked) or self.move_base.pending
 
     @staticmethod
-    def _sleep(rate):
+    def _sleep(rate, periods: int = 1, wake=None):
         try:
-            rate.sleep()
+            rate.sleep(periods, wake)
         except rospy.ROSTimeMovedBackwardsException:
             pass   # the loop's jumped_back() reports it and resumes
 
