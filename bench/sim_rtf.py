@@ -157,8 +157,11 @@ def main(argv=None):
                 break
             time.sleep(0.1)
         rospy.init_node("sim_rtf_bench", anonymous=True, disable_signals=True)
-        print(f"sim node, rtf:=0, physics 240 Hz, odom/joint_states/ground_truth/tf (wheels included) 30 Hz, scan 5 Hz x 360 beams, "
-              f"/clock 60 Hz (sim time), every topic subscribed; {os.cpu_count()} CPUs")
+        from path_planning.sim.params import SimParams
+        d = SimParams()
+        print(f"sim node, rtf:=0, physics {d.physics_rate:g} Hz, odom/joint_states/ground_truth/tf {d.odom_rate:g} Hz "
+              f"(wheels {d.wheel_tf_rate:g} Hz), scan {d.lidar_rate:g} Hz x {d.lidar_beams} beams, /clock {d.clock_rate:g} Hz "
+              f"(sim time), every topic subscribed; {os.cpu_count()} CPUs")
         print(f"load average (1, 5, 15 min) at start: {', '.join(f'{v:.2f}' for v in os.getloadavg())}")
         print(f"{'robots':>6} {'rtf (x real time)':>18} {'sim s/node CPU s':>17} {'msgs/s received':>16} "
               f"{'RSS MB':>8} {'peak RSS MB':>12} {'load 1 min':>11}")

@@ -173,9 +173,11 @@ def test_deterministic_under_seed():
 
 
 def test_odometry_noise_drifts_from_truth():
-    noisy = _trace(3, 0.05)[-1]
-    exact = _trace(3, 0.0)[-1]
-    assert dist(noisy[0], noisy[1]) > dist(exact[0], exact[1])
+    """Over five seeds (one seed's noise may cancel out over a 3 s trace): exact wheel odometry
+    drifts a few mm from the truth (slip), noisy odometry several times as much."""
+    exact = _trace(1, 0.0)[-1]
+    noisy = [_trace(seed, 0.05)[-1] for seed in range(1, 6)]
+    assert np.mean([dist(o, t) for o, t, _, _ in noisy]) > 2.0 * dist(exact[0], exact[1])
 
 
 def test_teleport_and_reset():

@@ -46,7 +46,8 @@ class SimParams:
                                           #   relocalization takes seconds); longer, the simulator runs on for
                                           #   that robot until the mapper catches up (warned); 0 (or lockstep_lag 0): never wait for it
     gui: bool = False                     # open the pybullet window instead of DIRECT mode
-    physics_rate: float = 240.0           # Hz, physics steps per simulated second
+    physics_rate: float = 120.0           # Hz, physics steps per simulated second (240 Hz cost the core 36 % more
+                                          #   CPU with 8 robots for the same contacts: bench/results/determinism.md)
     solver_iterations: int = 20           # pybullet constraint solver iterations per step
     odom_rate: float = 30.0               # Hz: odometry, ground truth, joint states, tf
     wheel_tf_rate: float = 10.0           # Hz: the wheel links' tf (ROS layer only: rviz's wheels turning),
