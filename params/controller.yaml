@@ -12,4 +12,3 @@ goal_tolerance: 0.05     # m    arrived when the wheel axis is this close to the
 decel: 0.25              # m/s^2 the carrot brakes to the goal (the robot does not overrun it when it stops)
 turn_in_place: 1.2       # rad  heading error beyond which the robot turns on the spot
 rate: 20.0               # Hz   control rate, sim time
-parked_rate: 5.0         # Hz   while parked at rest: is a peer coming that it must give way to? (a goal starts at once)

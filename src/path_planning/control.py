@@ -49,7 +49,6 @@ class ControllerParams:
     decel: float = 0.25              # m/s^2, the carrot's braking to the goal
     turn_in_place: float = 1.2       # rad, heading error beyond which the robot turns on the spot
     rate: float = 20.0               # Hz, control rate (sim time)
-    parked_rate: float = 5.0         # Hz, the rate while parked at rest (checking whether to give way)
 
     def __post_init__(self):
         for f in fields(self):
@@ -58,8 +57,6 @@ class ControllerParams:
                 raise ParamError(f"controller param {f.name}={v!r} must be a positive number")
         if self.v_ref > self.v_max:
             raise ParamError(f"controller param v_ref={self.v_ref} must not exceed v_max={self.v_max}")
-        if self.parked_rate > self.rate:
-            raise ParamError(f"controller param parked_rate={self.parked_rate} must not exceed rate={self.rate}")
 
     @classmethod
     def from_dict(cls, d: dict) -> "ControllerParams":

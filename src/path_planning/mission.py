@@ -356,12 +356,6 @@ class Mission:
         if self._settle >= SETTLE_TIME:
             self._final = True
 
-    @property
-    def resting(self) -> bool:
-        """Parked with its goal's result final (or with no goal): it only checks whether to give way."""
-        settling = self.record is not None and self.record.arrived and not self._final
-        return self.state in (State.ARRIVED, State.IDLE, State.ABORTED) and not settling
-
     def take_outcome(self) -> bool:
         """True once when the current goal's result became final."""
         if self._final and not self._taken:

@@ -59,16 +59,6 @@ def test_a_late_loop_catches_up_then_resets_after_two_periods(clock):
     assert rate.last == 10_400_000_000
 
 
-def test_several_periods_and_an_early_wake_on_the_grid(clock):
-    rate = SimRate(20.0)
-    th = ticking(clock, [10.0 + k * 0.01 for k in range(1, 60)])
-    rate.sleep(4)
-    assert rospy.get_time() == pytest.approx(10.20) and rate.last == 10_200_000_000
-    rate.sleep(4, wake=lambda: rospy.get_time() >= 10.26)   # work comes between grid points
-    th.join()
-    assert 10_250_000_000 <= rate.last < 10_400_000_000 and rate.last % 50_000_000 == 0   # on the 20 Hz grid
-
-
 def test_time_moving_back_raises(clock):
     rate = SimRate(20.0)
     ticking(clock, [10.01, 3.0])

@@ -157,11 +157,6 @@ class MoveBaseServer:
         else:
             self.server.publish_feedback(self._feedback(pose))
 
-    @property
-    def pending(self) -> bool:
-        """A goal or a cancel waits for the next tick."""
-        return bool(self._requests)
-
     def replaced(self) -> None:
         """A goal from ``move_base_simple/goal`` replaced the action's goal (as move_base does)."""
         if self._active:

@@ -146,7 +146,6 @@ class PlannerNode:
                                retries=int(rospy.get_param("~retries", 2)),
                                log=lambda s: rospy.loginfo(s), watchdog=watchdog, layer=layer)
         self.rate_hz = controller.rate
-        self.parked_every = max(1, int(round(controller.rate / controller.parked_rate)))   # ticks
         self.base_frame = f"{self.robot}/base_footprint"
         self._stale_ticks = 0
 
@@ -513,19 +512,12 @@ class PlannerNode:
             self.fleet.publish_status(self.mission)
             self._step_growth(now)
             was_driving = driving
-            if self.mission.resting:   # slower, but a goal wakes it at the next /clock
-                self._sleep(rate, self.parked_every, wake=self._has_work)
-            else:
-                self._sleep(rate)
-
-    def _has_work(self) -> bool:
-        """A goal (topic or action), a cancel or a dropped box waits for the loop."""
-        return self._pending_goal is not None or bool(self._clicked) or self.move_base.pending
+            self._sleep(rate)
 
     @staticmethod
-    def _sleep(rate, periods: int = 1, wake=None):
+    def _sleep(rate):
         try:
-            rate.sleep(periods, wake)
+            rate.sleep()
         except rospy.ROSTimeMovedBackwardsException:
             pass   # the loop's jumped_back() reports it and resumes
 

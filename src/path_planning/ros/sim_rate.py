@@ -7,8 +7,6 @@ the time is read under that condition, which the /clock callback notifies while 
 """
 from __future__ import annotations
 
-from typing import Callable, Optional
-
 import rospy
 import rospy.core
 import rospy.rostime
@@ -28,23 +26,17 @@ class SimRate:
         self.period = int(round(1e9 / hz))
         self.last = _now_ns()
 
-    def sleep(self, periods: int = 1, wake: Optional[Callable[[], bool]] = None) -> None:
-        """Sleep until ``periods`` periods after the last deadline (or after now, when the loop fell
-        more than two such steps behind, as rospy.Rate does), or until ``wake()`` is true at a
-        deadline of the one-period grid before (so the loop keeps its tick times). ROSTimeMovedBackwardsException when time
+    def sleep(self) -> None:
+        """Sleep until one period after the last deadline (or after now, when the loop fell more
+        than two periods behind, as rospy.Rate does). ROSTimeMovedBackwardsException when time
         jumps back, ROSInterruptException on shutdown."""
         cond = rospy.rostime.get_rostime_cond()
-        step = periods * self.period
-        deadline = self.last + step
+        deadline = self.last + self.period
         with cond:
             start = now = _now_ns()
             while now < deadline and now >= start and not rospy.core.is_shutdown():
-                on_grid = self.last + (now - self.last) // self.period * self.period
-                if wake is not None and on_grid > self.last and wake():
-                    self.last = on_grid
-                    return
                 if rospy.rostime.is_wallclock():   # no /clock (a real robot): nothing notifies
-                    cond.wait((min(deadline, on_grid + self.period) - now) * 1e-9)
+                    cond.wait((deadline - now) * 1e-9)
                 else:
                     cond.wait(0.5)
                 now = _now_ns()
@@ -53,4 +45,4 @@ class SimRate:
             raise ROSTimeMovedBackwardsException((start - now) * 1e-9)
         if rospy.core.is_shutdown():
             raise ROSInterruptException("ROS shutdown request")
-        self.last = now if now - deadline > 2 * step else deadline
+        self.last = now if now - deadline > 2 * self.period else deadline
