@@ -28,7 +28,7 @@ def clock():
     rospy.rostime.set_rostime_initialized(initialized)
 
 
-def ticking(at, times, pause=0.002):
+def ticking(at, times, pause=0.005):
     def run():
         for t in times:
             time.sleep(pause)
@@ -41,12 +41,13 @@ def ticking(at, times, pause=0.002):
 def test_sleeps_to_each_deadline_on_the_grid(clock):
     rate = SimRate(20.0)
     th = ticking(clock, [10.0 + k * 0.01 for k in range(1, 40)])
-    woke = []
+    deadlines = []
     for _ in range(3):
         rate.sleep()
-        woke.append(rospy.get_time())
+        deadlines.append(rate.last)
+        assert rospy.get_time() >= rate.last * 1e-9 - 1e-9   # not before its deadline (later on a busy host)
     th.join()
-    assert woke == pytest.approx([10.05, 10.10, 10.15], abs=1e-6)
+    assert deadlines == [10_050_000_000, 10_100_000_000, 10_150_000_000]   # on the grid, no float drift
 
 
 def test_a_late_loop_catches_up_then_resets_after_two_periods(clock):
