@@ -7,7 +7,7 @@ Publishes what a TurtleBot3 in Gazebo gives, per robot ``rX``: ``/rX/odom`` (whe
 such as the mapper publishes it). It also publishes what robot_state_publisher would from the URDF
 (which stays on the parameter server as ``/rX/robot_description`` for rviz): the fixed joints
 (``rX/base_footprint → rX/base_link → rX/base_scan``, ...) once on the latched ``/tf_static``, and
-the wheel links at their joint angles in a tf message of their own at ``wheel_tf_rate``: one
+the wheel links at their joint angles at ``wheel_tf_rate`` (in every third odometry tf message): one
 process instead of one per robot, each of which looked its tf_prefix up on the master at every
 joint state. ``map → rX/odom`` is *perfect localization*: ground truth composed with the inverse odometry, so ``map → rX/base_footprint`` is
 always the true pose (identity while odometry is exact, since odometry starts at the spawn pose).
@@ -146,7 +146,7 @@ class SimNode:
     every ``clock_every`` periods (``clock_rate``, 20 Hz: each /clock wakes every sleeping thread of
     every node) and at every scan tick, before the scans stamped with that time; odometry (30 Hz) may
     be stamped up to one /clock period ahead of /clock. All robots' odometry transforms go in one
-    TFMessage per odometry tick, their wheels in another at every ``wheel_every``-th. With
+    TFMessage per odometry tick, their wheels in it too at every ``wheel_every``-th. With
     ``sync_publish`` the sim thread writes each message to its subscribers' sockets itself (rospy's queue_size=None): rospy's queued mode hands every message to a writer thread
     per connection and yields to it (time.sleep(0)), about 100 us per message against 25 us."""
 
@@ -170,9 +170,10 @@ class SimNode:
         self.contacts_pub = rospy.Publisher("~contacts", DiagnosticArray, queue_size=10, latch=True)
         frames = read_frames(params.urdf)
         self.io = {n: _RobotIO(n, params, sim.lidar, frames) for n in sim.robot_names}
-        # one TFMessage for every robot's map -> odom and odom -> base_footprint, one for the wheels, filled in place
+        # one TFMessage for every robot's map -> odom and odom -> base_footprint, the same with the
+        # wheels at every wheel_every-th (one message less to every tf listener), filled in place
         self._tf = TFMessage([t for n in sim.robot_names for t in self.io[n].transforms(params.publish_map_tf)])
-        self._tf_wheels = TFMessage([t for n in sim.robot_names for t in self.io[n].tf_wheels])
+        self._tf_wheels = TFMessage(self._tf.transforms + [t for n in sim.robot_names for t in self.io[n].tf_wheels])
         self.wheel_every = max(1, int(round(params.odom_rate / params.wheel_tf_rate)))
         self._odom_ticks = 0
         self.tf_static_pub = rospy.Publisher("/tf_static", TFMessage, queue_size=1, latch=True)
@@ -358,11 +359,12 @@ class SimNode:
         if state.odom_tick:
             for r in state.robots:
                 self._publish_odom(r, stamp)
-            self.tf_pub.publish(self._tf)
             if self._odom_ticks % self.wheel_every == 0:
                 for r in state.robots:
                     self.io[r.name].fill_wheels(r.odom, stamp)
                 self.tf_pub.publish(self._tf_wheels)
+            else:
+                self.tf_pub.publish(self._tf)
             self._odom_ticks += 1
         if state.scan_tick:
             for r in state.robots:

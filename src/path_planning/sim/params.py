@@ -51,7 +51,7 @@ class SimParams:
     solver_iterations: int = 20           # pybullet constraint solver iterations per step
     odom_rate: float = 30.0               # Hz: odometry, ground truth, joint states, tf
     wheel_tf_rate: float = 10.0           # Hz: the wheel links' tf (ROS layer only: rviz's wheels turning),
-                                          #   in a message of its own at every odom_rate/wheel_tf_rate-th odometry
+                                          #   in the odometry tf message of every odom_rate/wheel_tf_rate-th
                                           #   tick (rounded): every planner takes in every robot's tf
     lidar_rate: float = 5.0               # Hz: LDS-01 scans
     step_rate: float = 120.0              # Hz: control periods (step() calls, /clock); physics_rate/step_rate
