@@ -71,6 +71,13 @@ class Peer:
     parked: bool = False
     returning: bool = False
     starving: bool = False
+    bounds: Optional[Tuple[float, float, float, float]] = None   # of remaining (x0, y0, x1, y1), when known
+
+    @property
+    def box(self) -> Tuple[float, float, float, float]:
+        """The bounding box of ``remaining``: ``bounds``, else computed (peers are rebuilt every
+        control step, so the node passes the box it computed once per announced path)."""
+        return self.bounds if self.bounds is not None else bounding_box(self.remaining)
 
     @property
     def rank(self) -> Tuple[int, int, int, str]:
@@ -111,7 +118,7 @@ def in_way(point: Sequence[float], peer: Peer, distance: float) -> bool:
     """Whether ``point`` lies within ``distance`` of ``peer``'s remaining path, not counting the
     stretch just behind the peer (a robot following it is not in its way)."""
     rem = np.asarray(peer.remaining, dtype=float).reshape(-1, 2)
-    if len(rem) < 2 or _box_gap(point, rem) >= distance:
+    if len(rem) < 2 or _box_gap(point, peer.box) >= distance:
         return False
     p = np.asarray(point[:2], dtype=float)
     if point_to_polyline(p[None], rem)[0] >= distance:
@@ -121,12 +128,18 @@ def in_way(point: Sequence[float], peer: Peer, distance: float) -> bool:
     return bool(point_to_polyline(p[None], _from_arc(rem, distance))[0] < distance)
 
 
-def _box_gap(point: Sequence[float], poly: np.ndarray) -> float:
-    """Distance from ``point`` to the bounding box of ``poly`` (K, 2): a lower bound of its distance
-    to the polyline, cheap enough to skip the far peers at every control step."""
-    lo, hi = poly.min(axis=0), poly.max(axis=0)
-    dx = max(lo[0] - point[0], point[0] - hi[0], 0.0)
-    dy = max(lo[1] - point[1], point[1] - hi[1], 0.0)
+def bounding_box(points) -> Tuple[float, float, float, float]:
+    """(x0, y0, x1, y1) of ``points`` (K, 2), K >= 1."""
+    pts = np.asarray(points, dtype=float).reshape(-1, 2)
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    return float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])
+
+
+def _box_gap(point: Sequence[float], box: Tuple[float, float, float, float]) -> float:
+    """Distance from ``point`` to ``box`` (x0, y0, x1, y1): a lower bound of its distance to a
+    polyline inside it, cheap enough to skip the far peers at every control step."""
+    dx = max(box[0] - point[0], point[0] - box[2], 0.0)
+    dy = max(box[1] - point[1], point[1] - box[3], 0.0)
     return math.hypot(dx, dy)
 
 
@@ -170,7 +183,7 @@ class Coordinator:
                 return self._wait(out, q, f"{q.name} {dist:.2f} m ahead")
         probe = None   # the path ahead lies within lookahead of the pose
         for q in higher:
-            if q.parked or _box_gap((x, y), np.asarray(q.remaining, dtype=float).reshape(-1, 2)) >= \
+            if q.parked or _box_gap((x, y), q.box) >= \
                     p.safe_distance + p.lookahead:
                 continue
             if probe is None:

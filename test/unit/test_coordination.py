@@ -218,14 +218,20 @@ def test_lower_ranked_robot_in_the_way_is_told_to_give_way():
 def test_far_peers_are_skipped_by_a_bound_that_never_exceeds_the_distance():
     """The bounding-box gap that lets each control step skip far peers is a lower bound of the
     distance to the path (were it not, a peer in the way could be skipped)."""
-    from path_planning.coordination import _box_gap
+    from path_planning.coordination import _box_gap, bounding_box
     rng = np.random.default_rng(3)
     for _ in range(500):
         poly = rng.uniform(-3, 3, size=(rng.integers(2, 8), 2))
         pt = rng.uniform(-6, 6, size=2)
-        gap, dist = _box_gap(pt, poly), point_to_polyline(pt[None], poly)[0]
+        gap, dist = _box_gap(pt, bounding_box(poly)), point_to_polyline(pt[None], poly)[0]
         assert gap <= dist + 1e-12
         assert (gap == 0.0) == (poly.min(axis=0) <= pt).all() & (pt <= poly.max(axis=0)).all()
+
+
+def test_a_peer_box_given_or_computed_is_its_remaining_paths():
+    rem = np.array([[0.0, 1.0], [2.0, -1.0], [1.0, 3.0]])
+    assert Peer("a", 0, (0.0, 1.0, 0.0), rem).box == (0.0, -1.0, 2.0, 3.0)
+    assert Peer("a", 0, (0.0, 1.0, 0.0), rem, bounds=(9.0, 9.0, 9.0, 9.0)).box == (9.0, 9.0, 9.0, 9.0)
 
 
 def test_sidings_lie_outside_every_band_and_in_free_space():

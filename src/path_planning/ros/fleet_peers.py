@@ -11,14 +11,14 @@ from __future__ import annotations
 
 import json
 import time
-from typing import Callable, Dict, List, Optional
+from typing import Callable, Dict, List, Optional, Tuple
 
 import numpy as np
 import rospy
 from nav_msgs.msg import Path
 from std_msgs.msg import String
 
-from path_planning.coordination import Peer
+from path_planning.coordination import Peer, bounding_box
 from path_planning.errors import ParamError
 from path_planning.liveness import Liveness
 from path_planning.ros.conversions import path_points
@@ -59,7 +59,7 @@ class FleetPeers:
 
     def __init__(self, robot: str, robots: List[str], priority: int, pose_of: Callable[[str], Optional[np.ndarray]]):
         self.robot, self.robots, self.priority, self.pose_of = robot, robots, int(priority), pose_of
-        self.paths: Dict[str, np.ndarray] = {}
+        self.paths: Dict[str, Tuple[np.ndarray, tuple]] = {}   # announced path, its bounding box
         self.status: Dict[str, dict] = {}
         self._last = None
         self.liveness = Liveness()
@@ -71,7 +71,8 @@ class FleetPeers:
 
     def _on_path(self, msg: Path, name: str):
         self.liveness.heard(name, rospy.get_time(), time.monotonic())
-        self.paths[name] = path_points(msg)
+        pts = path_points(msg)
+        self.paths[name] = pts, (bounding_box(pts) if len(pts) else None)
 
     def _on_status(self, msg: String, name: str):
         try:
@@ -95,16 +96,17 @@ class FleetPeers:
             pose = self.pose_of(other)
             if pose is None:
                 continue
-            rem = self.paths.get(other)
+            rem, box = self.paths.get(other, (None, None))
             if rem is None or not len(rem):
-                rem = pose[:2].reshape(1, 2)
+                rem, box = pose[:2].reshape(1, 2), None
             st = self.status.get(other, {})
             silent = self.liveness.silent(other, now, wall)
             if silent:
-                rem = pose[:2].reshape(1, 2)
+                rem, box = pose[:2].reshape(1, 2), None
             out[other] = Peer(other, int(st.get("priority", self.robots.index(other))), pose, rem,
                               parked=silent or bool(st.get("parked", len(rem) <= 1)),
-                              returning=bool(st.get("returning", False)), starving=bool(st.get("starving", False)))
+                              returning=bool(st.get("returning", False)), starving=bool(st.get("starving", False)),
+                              bounds=box)
         return out
 
     def publish_status(self, mission) -> None:
