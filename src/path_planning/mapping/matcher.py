@@ -53,7 +53,7 @@ class MatcherConfig:
     reloc_xy_cells: int = 2          # ... and translation step (cells); the best is then refined
     reloc_points: int = 160          # end points it scores (evenly subsampled from the recent scans')
     reloc_min_points: int = 40       # end points within 2σ of the map at the found pose, at least ...
-    reloc_min_inliers: float = 0.5   # ... and at least this share of them
+    reloc_min_inliers: float = 0.4   # ... and at least this share of them
     reloc_margin: float = 0.5        # nats per such end point the best pose must beat the best distinct one by
     reloc_distinct_xy: float = 0.15  # m: poses farther than this from the best (or ...
     reloc_distinct_yaw: float = 0.08  # rad: ... turned more than this) are distinct
