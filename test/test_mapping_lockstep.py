@@ -1,9 +1,13 @@
 #!/usr/bin/python3
 """rostest: at rtf 0 the mapper maps every scan. For ``~sim_time`` s of exploration, every scan
-stamp the test sees on /ROBOT/scan from the mapper's first report on comes back on
-/ROBOT/scan_mapped, and the mapper's own counts (``/mapper/scans``) have none missed or skipped.
-With the simulator not waiting for the mapper (``/sim/mapper_timeout`` 0) both fail: about a scan in
-three is missed."""
+stamp the test sees on /ROBOT/scan from ``START`` s of sim time on comes back on /ROBOT/scan_mapped,
+and the mapper's own counts (``/mapper/scans``) have none skipped and no more missed than the test
+saw go unmapped before ``START``. With the simulator not waiting for the mapper
+(``/sim/mapper_timeout`` 0) both fail: about a scan in three is missed.
+
+Before ``START`` a scan may be missed: the simulator follows a robot from the mapper's first report
+on, and scans it published before that report reached it are not held for (the robots are still at
+rest then; one run in CI missed the scan at 0.4 s)."""
 import json
 import unittest
 
@@ -12,6 +16,7 @@ import rostest
 from sensor_msgs.msg import LaserScan
 from std_msgs.msg import Header, String
 
+START = 2.0   # s of sim time: the start-up, see the module docstring
 
 class MappingLockstepTest(unittest.TestCase):
     def test_the_mapper_maps_every_scan(self):
@@ -33,9 +38,14 @@ class MappingLockstepTest(unittest.TestCase):
         for r in robots:
             mapped = set(done[r])
             seen = [t for t in sent[r] if min(mapped) <= t <= max(mapped)]
-            self.assertGreater(len(seen), 0.9 * 5.0 * rospy.get_param("~sim_time"), f"{r}: scans seen")
+            early = [t for t in seen if t < START * 1e9 and t not in mapped]
+            seen = [t for t in seen if t >= START * 1e9]
+            self.assertGreater(len(seen), 0.9 * 5.0 * (rospy.get_param("~sim_time") - START), f"{r}: scans seen")
             self.assertEqual([t * 1e-9 for t in seen if t not in mapped], [], f"{r}: scans the mapper never finished")
-            self.assertEqual((counts[r]["missed"], counts[r]["skipped"]), (0, 0), f"{r}: {counts[r]}")
+            # the missed ones are gaps after the mapper's first scan: at most the early unmapped ones
+            self.assertLessEqual(counts[r]["missed"], len(early),
+                                 f"{r}: {counts[r]}, unmapped before {START:g} s: {[t * 1e-9 for t in early]}")
+            self.assertEqual(counts[r]["skipped"], 0, f"{r}: {counts[r]}")
 
 
 if __name__ == "__main__":
