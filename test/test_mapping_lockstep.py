@@ -1,13 +1,14 @@
 #!/usr/bin/python3
 """rostest: at rtf 0 the mapper maps every scan. For ``~sim_time`` s of exploration, every scan
 stamp the test sees on /ROBOT/scan from ``START`` s of sim time on comes back on /ROBOT/scan_mapped,
-and the mapper's own counts (``/mapper/scans``) have none skipped and no more missed than the test
-saw go unmapped before ``START``. With the simulator not waiting for the mapper
+and the mapper's own counts (``/mapper/scans``) of missed and skipped scans do not grow after the
+start-up. With the simulator not waiting for the mapper
 (``/sim/mapper_timeout`` 0) both fail: about a scan in three is missed.
 
-Before ``START`` a scan may be missed: the simulator follows a robot from the mapper's first report
-on, and scans it published before that report reached it are not held for (the robots are still at
-rest then; one run in CI missed the scan at 0.4 s)."""
+Before ``START`` a scan may be missed or skipped: the simulator follows a robot from the mapper's
+first report on, and scans it published before that report reached it are not held for; the
+mapper's tf may begin after its first scans (the robots are still at rest then; CI runs missed the
+scan at 0.4 s, or skipped the one at 0.8 s for want of tf)."""
 import json
 import unittest
 
@@ -29,6 +30,9 @@ class MappingLockstepTest(unittest.TestCase):
                                   queue_size=100) for r in robots]
         for r in robots:
             rospy.wait_for_message(f"/{r}/scan_mapped", Header, timeout=60)
+        while not rospy.is_shutdown() and rospy.get_time() < START + 1.0:   # every scan before START is done
+            rospy.sleep(0.1)
+        at_start = json.loads(rospy.wait_for_message("/mapper/scans", String, timeout=30).data)
         t_end = rospy.get_time() + rospy.get_param("~sim_time")
         while not rospy.is_shutdown() and rospy.get_time() < t_end:
             rospy.sleep(1.0)
@@ -38,14 +42,11 @@ class MappingLockstepTest(unittest.TestCase):
         for r in robots:
             mapped = set(done[r])
             seen = [t for t in sent[r] if min(mapped) <= t <= max(mapped)]
-            early = [t for t in seen if t < START * 1e9 and t not in mapped]
             seen = [t for t in seen if t >= START * 1e9]
-            self.assertGreater(len(seen), 0.9 * 5.0 * (rospy.get_param("~sim_time") - START), f"{r}: scans seen")
+            self.assertGreater(len(seen), 0.9 * 5.0 * rospy.get_param("~sim_time"), f"{r}: scans seen")
             self.assertEqual([t * 1e-9 for t in seen if t not in mapped], [], f"{r}: scans the mapper never finished")
-            # the missed ones are gaps after the mapper's first scan: at most the early unmapped ones
-            self.assertLessEqual(counts[r]["missed"], len(early),
-                                 f"{r}: {counts[r]}, unmapped before {START:g} s: {[t * 1e-9 for t in early]}")
-            self.assertEqual(counts[r]["skipped"], 0, f"{r}: {counts[r]}")
+            for kind in ("missed", "skipped"):   # none since the start-up
+                self.assertEqual(counts[r][kind], at_start[r][kind], f"{r}: {counts[r]}, at {START + 1:g} s: {at_start[r]}")
 
 
 if __name__ == "__main__":
