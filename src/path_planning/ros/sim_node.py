@@ -322,10 +322,10 @@ class SimNode:
         if not late:
             return
         self._publish_clock(t)
-        self.lockstep.wait(t, self._lock, self.params.lockstep_timeout,
-                           connected=lambda n: self._cmd_subs[n].get_num_connections() > 0,
-                           stop=lambda: rospy.is_shutdown() or bool(self._requests),
-                           warn=lambda s: rospy.logwarn("sim: %s", s))
+        hold(self.lockstep, t, self._lock, self.params.lockstep_timeout,
+             connected=lambda n: self._cmd_subs[n].get_num_connections() > 0,
+             stop=lambda: rospy.is_shutdown() or bool(self._requests),
+             warn=lambda s: rospy.logwarn("sim: %s", s))
 
     def _hold_mapper(self, t: float) -> None:
         """Lockstep with the mapper: before the scans at sim time ``t`` go out, wait until it is done

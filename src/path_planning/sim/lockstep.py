@@ -62,13 +62,6 @@ class Lockstep:
     def lag(self, name: str) -> float:
         return self._robots[name].lag
 
-    def wait(self, t: float, cond: threading.Condition, timeout: float, connected: Callable[[str], bool],
-             stop: Callable[[], bool], warn: Callable[[str], None]) -> None:
-        """Block until no driven robot is late at sim time ``t``: its command came (``command`` is
-        called under ``cond``, which it notifies), its controller left (``connected`` false), or
-        ``timeout`` s of wall time passed for it (``timed_out``, told to ``warn``); see ``hold``."""
-        hold(self, t, cond, timeout, connected, stop, warn)
-
 
 class MapperLockstep:
     """Lockstep with a mapper: at a scan tick the simulator holds until the mapper is done with
