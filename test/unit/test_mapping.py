@@ -8,7 +8,7 @@ from path_planning.mapio import OccupancyGrid
 from path_planning.errors import MapError, ParamError
 from path_planning.mapping.exploration import (DEFAULT_ROUTES, GrowthMonitor, WaypointFollower,
                                                parse_routes, route_problems)
-from path_planning.mapping.grid import GridSpec, LogOddsGrid, SensorModel, trace_rays
+from path_planning.mapping.grid import GridSpec, LogOddsGrid, SensorModel, facing_directions, trace_rays
 from path_planning.geometry import compose, inverse
 from path_planning.mapping.mapper import MapperConfig, MultiRobotMapper
 from path_planning.mapping.matcher import CorrelativeMatcher
@@ -152,6 +152,18 @@ def test_wall_raster_agrees_with_box_contains_for_a_rotated_wall():
     expect = np.array([[box.contains(-1.5 + 0.05 * (i + 0.5), -1.6 + 0.05 * (j + 0.5)) for i in range(70)]
                        for j in range(60)])
     assert r.sum() > 100 and (r == expect).all()
+
+
+def test_facing_directions_point_against_the_surface_normal_whatever_the_beam():
+    # a straight wall 1 m north of the scanner (y = 1): every beam that hits it, head-on or at
+    # 60° incidence, faces north (+y, pi/2); beams with no return or no neighbour have no surface
+    a = np.radians(np.arange(360.0))
+    with np.errstate(divide="ignore"):
+        r = np.where((a > 0.2) & (a < math.pi - 0.2), 1.0 / np.sin(a), np.inf)
+    facing, cos_inc = facing_directions(r, a, np.isfinite(r))
+    for deg in (90, 30, 150):
+        assert abs(facing[deg] - math.pi / 2) < 1e-6 and abs(cos_inc[deg] - abs(math.sin(a[deg]))) < 1e-6
+    assert np.isnan(facing[270]) and np.isnan(facing[12]) and np.isnan(cos_inc[12])   # none / the wall's end
 
 
 # --- scan matcher -----------------------------------------------------------------------------------

@@ -9,7 +9,7 @@ from path_planning.errors import ParamError
 from path_planning.geometry import compose
 from path_planning.mapping.grid import LogOddsGrid
 from path_planning.mapping.mapper import MapperConfig, MultiRobotMapper
-from path_planning.mapping.matcher import CorrelativeMatcher
+from path_planning.mapping.matcher import CorrelativeMatcher, MatcherConfig
 from path_planning.mapping.metrics import map_quality
 from path_planning.world import Box, World
 from test_mapping import ANGLES, R_MAX, R_MIN, SMALL, _room_map, room_world, scan
@@ -67,6 +67,51 @@ def test_relocalize_refuses_an_ambiguous_or_unsupported_pose():
     assert not res.accepted and "end points" in res.reason
 
 
+def test_a_shift_along_a_lone_wall_is_refused():
+    """The map knows 1.2 m of a long wall (the rest unseen), the robot's scan sees another 1.2 m of it:
+    the score prefers the shift that lays the seen stretch on the known one (0.4 m along the wall),
+    though the wall says nothing about where along it the robot is. With the ambiguity margin off,
+    the search takes that shift, unless the end points' wall normals must constrain every direction."""
+    world = World(boxes=(Box("wall", 0.0, 0.0, 30.0, 0.15),))
+    g = LogOddsGrid(SMALL)
+    for x in (-0.4, 0.0, 0.4):
+        p = (x, -0.8, 0.0)
+        r = scan(world, p)
+        g.insert_scan(p, np.where(np.abs(x + r * np.cos(ANGLES)) < 0.6, r, np.inf), ANGLES, R_MIN, R_MAX)
+    true = (0.3, -0.8, 0.0)
+    r = scan(world, true)
+    seen = np.where(np.abs(true[0] + r * np.cos(ANGLES) - 0.4) < 0.6, r, np.inf)
+    results = []
+    for floor in (0.0, MatcherConfig().reloc_min_constraint):
+        m = CorrelativeMatcher(MatcherConfig(reloc_margin=0.0, reloc_min_constraint=floor))
+        results.append(m.relocalize(g, true, *m.end_points(seen, ANGLES, R_MIN, R_MAX)))
+    unguarded, guarded = results
+    assert unguarded and abs(unguarded.pose[0] - (true[0] - 0.4)) < 0.06, unguarded   # slid along the wall
+    assert not guarded and guarded.pose == true and guarded.constraint < 0.01, guarded
+    assert "one wall" in guarded.reason, guarded
+
+
+def test_relocalization_refuses_the_far_face_of_a_thin_wall():
+    """A thin wall's north face mapped from near its east end (beams travelling west-south-west),
+    then a lost robot's scan from the south: the south face's end points, whose beams also travel
+    west, score on the north face 0.12 m away (by beam direction, as the scan matcher scores: lost
+    robots in mundo relocalized 0.2 m off, onto far faces), but none of them lies on a surface
+    facing its way there."""
+    world = World(boxes=(Box("wall", 0.0, 0.0, 5.0, 0.15),))
+    g = LogOddsGrid(SMALL)
+    for p in [(2.0, 0.5, 0.0), (2.2, 0.4, 0.0), (1.8, 0.6, 0.0)]:
+        g.insert_scan(p, scan(world, p), ANGLES, R_MIN, R_MAX)
+    true = (2.0, -0.5, 0.0)
+    guess = (true[0], true[1] + 0.12, 0.0)
+    results = []
+    for floor in (0.0, MatcherConfig().reloc_min_facing):   # margin and constraint off: one long wall
+        m = CorrelativeMatcher(MatcherConfig(reloc_margin=0.0, reloc_min_constraint=0.0, reloc_min_facing=floor))
+        results.append(m.relocalize(g, guess, *m.end_points(scan(world, true), ANGLES, R_MIN, R_MAX)))
+    unguarded, guarded = results
+    assert unguarded and unguarded.pose[1] > true[1] + 0.1 and unguarded.inliers > 0.4, unguarded  # the far face
+    assert not guarded and guarded.facing == 0.0 and "facing their way" in guarded.reason, guarded
+
+
 def _blind_drive(relocalize: bool):
     """Drive through the room; for 1.2 m the laser sees nothing (an open border) while the odometry's
     heading drifts by 0.3 rad about where the blindness began; then the walls come back."""
@@ -107,3 +152,7 @@ def test_mapper_parameters_are_checked():
         MapperConfig(reloc_growth=-0.1)
     with pytest.raises(ParamError, match="reloc_max_xy"):
         MapperConfig(reloc_max_xy=math.nan)
+    with pytest.raises(ParamError, match="reloc_min_constraint"):
+        MatcherConfig(reloc_min_constraint=0.6)
+    with pytest.raises(ParamError, match="reloc_min_facing"):
+        MatcherConfig(reloc_min_facing=1.5)

@@ -9,6 +9,10 @@ Robotics*, §9.2, inverse sensor model). Each hit also records the direction the
 (one of ``DIRECTION_BINS`` 45° sectors, recorded with its two neighbours, so that a beam matches
 cells hit by beams at most ~90° from its own direction): the two faces of a thin wall are hit from
 opposite sides, and the scan matcher uses this to never match one face's points to the other.
+Beams that graze a face from near the wall's end travel nearly the same way on both sides, so each
+hit also records which way its surface faces (``facing``: the direction a beam would travel to hit
+it head-on, :func:`facing_directions`, in the same sectors): the two faces face opposite ways
+whatever the beams, and the relocalization (a wide search, no motion prior to hold it) checks it.
 Cells follow map_server / nav_msgs order: ``logodds[j, i]``
 is the cell whose lower-left corner is ``origin + (i, j)·resolution``. ROS-free.
 """
@@ -80,6 +84,27 @@ class SensorModel:
         return math.log(p / (1.0 - p))
 
 
+def facing_directions(ranges: np.ndarray, angles: np.ndarray, use: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+    """Per beam of a scan (scanner frame, beams in angle order around the circle): the direction a
+    beam would travel to hit its end point's surface head-on (against the surface normal that faces
+    the scanner; the surface through both neighbouring end points) and the cosine of the incidence
+    (angle between beam and that normal); both NaN where there is no surface (an unused, isolated
+    or neighbourless end point, a depth discontinuity). The two faces of a thin wall face opposite
+    ways whatever the beams that hit them."""
+    r = np.where(use, np.asarray(ranges, dtype=float), np.nan)
+    a = np.asarray(angles, dtype=float)
+    x, y = r * np.cos(a), r * np.sin(a)
+    tx = np.roll(x, -1) - np.roll(x, 1)
+    ty = np.roll(y, -1) - np.roll(y, 1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t = np.hypot(tx, ty)
+        gap = t > 4.0 * r * np.abs(np.roll(a, -1) - np.roll(a, 1)) + 0.1  # a depth discontinuity
+        along = (np.cos(a) * -ty + np.sin(a) * tx) / t   # beam · normal (-ty, tx)/|t|
+        bad = ~np.isfinite(along) | gap
+        facing = np.where(bad, np.nan, np.arctan2(np.sign(along) * tx, -np.sign(along) * ty))
+        return facing, np.where(bad, np.nan, np.abs(along))
+
+
 def beam_endpoints(pose: Sequence[float], ranges: np.ndarray, angles: np.ndarray) -> np.ndarray:
     """End points (N, 2) in the map of beams from a scanner at ``pose`` (x, y, yaw)."""
     x, y, yaw = pose
@@ -120,12 +145,13 @@ class LogOddsGrid:
         self.logodds = np.zeros((spec.height, spec.width), dtype=np.float32)
         self.observed = np.zeros((spec.height, spec.width), dtype=bool)
         self.hit_directions = np.zeros((spec.height, spec.width), dtype=np.uint8)  # bit k: hit from sector k
+        self.facing = np.zeros((spec.height, spec.width), dtype=np.uint8)  # bit k: a surface facing sector k
         self.scans = 0
 
     def copy(self) -> "LogOddsGrid":
         out = LogOddsGrid(self.spec, self.model)
         out.logodds, out.observed = self.logodds.copy(), self.observed.copy()
-        out.hit_directions = self.hit_directions.copy()
+        out.hit_directions, out.facing = self.hit_directions.copy(), self.facing.copy()
         out.scans = self.scans
         return out
 
@@ -154,14 +180,16 @@ class LogOddsGrid:
         free_cells, _ = trace_rays(self.spec, pose[:2], ends)
         hit = (r < range_max) & ~missing[use]
         hit_cells = np.floor(self.spec.to_cells(ends[hit])).astype(np.int64)
-        sector = direction_bin(pose[2] + angles[use][hit])
+        facing, _ = facing_directions(ranges, angles, use & (ranges < range_max) & ~missing)
+        facing = np.where(np.isfinite(facing), facing, angles)[use][hit]   # no surface: the beam's own
         inside = self.spec.inside(hit_cells[:, 0], hit_cells[:, 1])
-        hit_cells, sector = hit_cells[inside], sector[inside]
+        hit_cells = hit_cells[inside]
         w = self.spec.width
         hit_all = hit_cells[:, 1] * w + hit_cells[:, 0]
-        bits = ((1 << sector) | (1 << ((sector + 1) % DIRECTION_BINS))
-                | (1 << ((sector - 1) % DIRECTION_BINS))).astype(np.uint8)
-        np.bitwise_or.at(self.hit_directions.reshape(-1), hit_all, bits)
+        for bits, direction in ((self.hit_directions, angles[use][hit]), (self.facing, facing)):
+            sector = direction_bin(pose[2] + direction[inside])
+            np.bitwise_or.at(bits.reshape(-1), hit_all, ((1 << sector) | (1 << ((sector + 1) % DIRECTION_BINS))
+                                                         | (1 << ((sector - 1) % DIRECTION_BINS))).astype(np.uint8))
         hit_flat = np.unique(hit_all)
         free_flat = np.setdiff1d(np.unique(free_cells[:, 1] * w + free_cells[:, 0]), hit_flat,
                                  assume_unique=True)
@@ -200,13 +228,15 @@ class LogOddsGrid:
                              frame_id=frame_id)
 
     def likelihood_window(self, lo: Sequence[float], hi: Sequence[float], sigma: float,
-                          p_random: float = 0.05) -> Tuple[np.ndarray, Tuple[int, int]]:
+                          p_random: float = 0.05, facing: bool = False) -> Tuple[np.ndarray, Tuple[int, int]]:
         """Log-likelihood fields over the box ``lo``–``hi`` (m) for scan matching, one per
-        beam-direction sector (Thrun et al. §6.4, likelihood field; sectors: the module docstring).
+        beam-direction sector (Thrun et al. §6.4, likelihood field; sectors: the module docstring),
+        with ``facing`` one per direction a surface faces.
 
         Returns ``(field, (i0, j0))``: ``field[k, j − j0, i − i0]`` is
         ``log(p_random + (1 − p_random)·exp(−d²/2σ²))`` with d the distance (m) from cell (i, j) to
-        the nearest occupied cell hit by a beam of sector k; cells off the grid count as empty.
+        the nearest occupied cell hit by a beam of sector k (facing sector k); cells off the grid
+        count as empty.
         """
         from scipy.ndimage import distance_transform_edt
 
@@ -218,7 +248,8 @@ class LogOddsGrid:
         bits = np.zeros((j1 - j0, i1 - i0), dtype=np.uint8)
         if i_lo < i_hi and j_lo < j_hi:
             occ = self.occupied_mask()[j_lo:j_hi, i_lo:i_hi]
-            bits[j_lo - j0:j_hi - j0, i_lo - i0:i_hi - i0] = np.where(occ, self.hit_directions[j_lo:j_hi, i_lo:i_hi], 0)
+            source = self.facing if facing else self.hit_directions
+            bits[j_lo - j0:j_hi - j0, i_lo - i0:i_hi - i0] = np.where(occ, source[j_lo:j_hi, i_lo:i_hi], 0)
         field = np.full((DIRECTION_BINS,) + bits.shape, math.log(p_random))
         for k in range(DIRECTION_BINS):
             occ = (bits & (1 << k)) != 0

@@ -16,7 +16,9 @@ map is *lost*: its scans still go into the map (exploration and planning need th
 provisionally, beside a copy of the map without them (the anchor). Every ``reloc_every`` scans its
 recent scans' end points are relocalized against the anchor with a wide correlative search
 (:meth:`CorrelativeMatcher.relocalize`, its window widening with the distance lost: back at walls it
-knew after a long loop the drift is past a metre); an unambiguous result takes the provisional walls out of
+knew after a long loop the drift is past a metre); an unambiguous result (its end points on surfaces
+facing their way, not on the far faces of thin walls, and constraining every direction, not along
+one wall) takes the provisional walls out of
 the map and puts the provisional scans' hits back in, the correction spread over them where the
 drift grew. Both are logged as warnings. ROS-free.
 """
@@ -198,18 +200,19 @@ class MultiRobotMapper:
         correction spread over them in proportion to the untrusted distance up to each (the drift
         grew there, not where the matches held the pose)."""
         back = inverse(pose)
-        xs, ys, bs = [], [], []
-        for pose_i, _, (px, py, beam), *_ in t.lost_log[-self.config.reloc_scans:]:
+        xs, ys, bs, fs = [], [], [], []
+        for pose_i, _, (px, py, beam, facing), *_ in t.lost_log[-self.config.reloc_scans:]:
             rx, ry, ryaw = compose(back, pose_i)
             c, s = math.cos(ryaw), math.sin(ryaw)
             xs.append(rx + c * px - s * py)
             ys.append(ry + s * px + c * py)
             bs.append(ryaw + beam)
+            fs.append(ryaw + facing)
         cfg = self.config   # the window grows with the distance lost (the odometry drift grows with it)
         reach = min(max(cfg.matcher.reloc_xy, cfg.reloc_growth * t.lost_distance),
                     max(cfg.reloc_max_xy, cfg.matcher.reloc_xy))
         reloc = self.matcher.relocalize(t.anchor, pose, np.concatenate(xs), np.concatenate(ys), np.concatenate(bs),
-                                        reach)
+                                        np.concatenate(fs), reach)
         if not reloc:
             return pose
         found = reloc.pose
@@ -220,14 +223,16 @@ class MultiRobotMapper:
         self.warn(f"mapper: {t.name} relocalized after {t.lost_distance:.1f} m lost: "
                   f"corrected by ({d[0]:+.2f} m, {d[1]:+.2f} m, {math.degrees(d[2]):+.1f}°), "
                   f"{100 * reloc.inliers:.0f} % of its recent end points on the map, "
-                  f"{reloc.score - reloc.runner_up:.2f} nats per matched point ahead of any other pose; "
+                  f"{reloc.score - reloc.runner_up:.2f} nats per matched point ahead of any other pose, "
+                  f"{100 * reloc.facing:.0f} % of those on surfaces facing their way, their normals "
+                  f"constraining its weakest direction by {reloc.constraint:.2f}; "
                   f"its {len(t.lost_log)} provisional scans re-inserted")
         # The provisional walls go (every cell they raised gets the anchor's value back); the open
         # space they cleared stays (a little off at most); the scans' beams that hit something go
         # in again where they belong.
         raised = self.grid.logodds > t.anchor.logodds
         self.grid.logodds[raised] = t.anchor.logodds[raised]
-        self.grid.hit_directions[:] = t.anchor.hit_directions
+        self.grid.hit_directions[:], self.grid.facing[:] = t.anchor.hit_directions, t.anchor.facing
         total = max(t.untrusted, 1e-9)
         for pose_i, drift, _, ranges, angles, range_min, range_max in t.lost_log:
             f = min(max(drift / total, 0.0), 1.0)

@@ -8,19 +8,21 @@ on the offset from the prediction (the odometry motion model: its widths grow wi
 the turn since the last scan, Thrun et al. §5.4) keeps the pose where the scan alone cannot tell (a
 single straight wall), so that the estimate there moves with odometry and not with the map's
 discretization. End points are scored only against cells hit by beams travelling the same way (see
-``grid``), so the far face of a thin wall never attracts them. Olson, "Real-time correlative scan matching", ICRA 2009. ROS-free.
+``grid``), so the far face of a thin wall never attracts them (the relocalization, which has no prior
+to hold it, also checks which way the surfaces face). Olson, "Real-time correlative scan matching", ICRA 2009. ROS-free.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import partial
 from typing import Optional, Sequence, Tuple
 
 import numpy as np
 
 from path_planning.errors import ParamError
 from path_planning.geometry import wrap_angle
-from path_planning.mapping.grid import LogOddsGrid, direction_bin
+from path_planning.mapping.grid import LogOddsGrid, direction_bin, facing_directions
 
 
 @dataclass(frozen=True)
@@ -57,6 +59,11 @@ class MatcherConfig:
     reloc_margin: float = 0.5        # nats per such end point the best pose must beat the best distinct one by
     reloc_distinct_xy: float = 0.15  # m: poses farther than this from the best (or ...
     reloc_distinct_yaw: float = 0.08  # rad: ... turned more than this) are distinct
+    reloc_min_facing: float = 0.7    # share of them on surfaces facing their way, at least (false
+                                     # relocalizations in mundo: 44-46 %, true ones 83-100 %)
+    reloc_min_constraint: float = 0.1  # the matched end points' wall normals must constrain every
+                                      # direction this much (smallest eigenvalue of their mean n·nᵀ:
+                                      # 0 along one wall, 0.5 at a square corner)
 
     def __post_init__(self):
         for name in ("search_xy", "search_yaw", "coarse_yaw_step", "sigma", "prior_xy", "prior_yaw"):
@@ -67,6 +74,11 @@ class MatcherConfig:
                 raise ParamError(f"matcher parameter '{name}' must be >= 0, got {getattr(self, name)!r}")
         if not 0 < self.p_random < 1:
             raise ParamError(f"matcher parameter 'p_random' must be in (0, 1), got {self.p_random!r}")
+        if not 0 <= self.reloc_min_constraint <= 0.5:
+            raise ParamError(f"matcher parameter 'reloc_min_constraint' must be in [0, 0.5], "
+                             f"got {self.reloc_min_constraint!r}")
+        if not 0 <= self.reloc_min_facing <= 1:
+            raise ParamError(f"matcher parameter 'reloc_min_facing' must be in [0, 1], got {self.reloc_min_facing!r}")
         if not 0 <= self.reloc_min_inliers <= 1:
             raise ParamError(f"matcher parameter 'reloc_min_inliers' must be in [0, 1], got {self.reloc_min_inliers!r}")
         for name in ("reloc_xy", "reloc_yaw", "reloc_yaw_step", "reloc_distinct_xy", "reloc_distinct_yaw",
@@ -97,7 +109,9 @@ class MatchResult:
 @dataclass(frozen=True)
 class RelocResult:
     """A relocalization: the pose found (the guess when refused), whether it was accepted, why not,
-    and its score per end point against the best distinct pose's (nats; the margin is their gap)."""
+    its score per end point against the best distinct pose's (nats; the margin is their gap), the share
+    of its end points on the map that lie on surfaces facing their way (``facing``) and how well their
+    wall normals constrain its weakest direction (``constraint``)."""
 
     pose: Tuple[float, float, float]
     accepted: bool
@@ -105,6 +119,8 @@ class RelocResult:
     score: float = -math.inf
     runner_up: float = -math.inf
     inliers: float = 0.0
+    facing: float = 0.0
+    constraint: float = 0.0
 
     def __bool__(self) -> bool:
         return self.accepted
@@ -149,7 +165,7 @@ class CorrelativeMatcher:
         shifts) → bilinear refinement → accepted if enough end points lie near the map."""
         cfg = self.config
         guess = tuple(float(v) for v in guess)
-        px, py, beam = self._end_points(ranges, angles, range_min, range_max, scan_offset)
+        px, py, beam, _ = self._end_points(ranges, angles, range_min, range_max, scan_offset)
         n = int(px.size)
         if n < cfg.min_points:
             return MatchResult(guess, False, 0.0, n)
@@ -166,30 +182,33 @@ class CorrelativeMatcher:
         return MatchResult(pose, True, inliers, n)
 
     def _end_points(self, ranges, angles, range_min: float, range_max: float, scan_offset):
-        """The usable end points (x, y in the base frame) and their beam angles, evenly subsampled
-        to ``max_points``: in range, finite, not at grazing incidence."""
+        """The usable end points (x, y in the base frame), their beam angles and the directions
+        their surfaces face (rad, scanner frame; :func:`facing_directions`), evenly subsampled to
+        ``max_points``: in range, finite, on a surface not hit at grazing incidence."""
         cfg = self.config
         r = np.asarray(ranges, dtype=float)
         a = np.asarray(angles, dtype=float)
         with np.errstate(invalid="ignore"):
             use = np.isfinite(r) & (r >= range_min) & (r < range_max)
-        use &= self._not_grazing(r, a, use)
-        idx = np.flatnonzero(use)
+        facing, cos_inc = facing_directions(r, a, use)
+        with np.errstate(invalid="ignore"):
+            idx = np.flatnonzero(use & (cos_inc >= cfg.min_incidence_cos))
         if idx.size > cfg.max_points:
             idx = idx[np.linspace(0, idx.size - 1, cfg.max_points).round().astype(int)]
         r, a = r[idx], a[idx]
         ox, oy, oyaw = scan_offset
-        return ox + r * np.cos(oyaw + a), oy + r * np.sin(oyaw + a), a
+        return ox + r * np.cos(oyaw + a), oy + r * np.sin(oyaw + a), a, facing[idx]
 
     def end_points(self, ranges, angles, range_min: float, range_max: float,
-                   scan_offset: Sequence[float] = (0.0, 0.0, 0.0)) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """A scan's usable end points (x, y in the base frame) and beam directions (rad, base frame),
-        as :meth:`match` scores them."""
-        px, py, beam = self._end_points(ranges, angles, range_min, range_max, scan_offset)
-        return px, py, beam + scan_offset[2]
+                   scan_offset: Sequence[float] = (0.0, 0.0, 0.0)) -> Tuple[np.ndarray, ...]:
+        """A scan's usable end points (x, y in the base frame), their beams' directions and the
+        directions their surfaces face (rad, base frame), as :meth:`match` scores them and
+        :meth:`relocalize` takes them."""
+        px, py, beam, facing = self._end_points(ranges, angles, range_min, range_max, scan_offset)
+        return px, py, beam + scan_offset[2], facing + scan_offset[2]
 
     def relocalize(self, grid: LogOddsGrid, guess: Sequence[float], px: np.ndarray, py: np.ndarray,
-                   beam: np.ndarray, reach: Optional[float] = None) -> RelocResult:
+                   beam: np.ndarray, facing: np.ndarray, reach: Optional[float] = None) -> RelocResult:
         """Find the base pose within ``reach`` (default ``reloc_xy``) / ``reloc_yaw`` of ``guess`` that puts the end points
         (``px``, ``py`` in the base frame, beam directions ``beam``; several scans' at once give more
         structure) on the map, with no motion prior: every heading (``reloc_yaw_step``) × every
@@ -197,14 +216,20 @@ class CorrelativeMatcher:
         heading). Refused unless at least ``reloc_min_points`` end points (and ``reloc_min_inliers``
         of them) lie on the map there, the best pose is inside the window (not on its edge: the true
         one may lie beyond) and it beats every pose distinct from it by ``reloc_margin`` nats per such
-        end point (a lone wall, a corridor, a repeated pattern are ambiguous)."""
+        end point (a lone wall, a corridor, a repeated pattern are ambiguous). Two more checks use
+        the directions the end points' surfaces face (``facing``): at least ``reloc_min_facing`` of
+        the end points on the map must lie on cells whose surface faces their way (beams that graze
+        a thin wall travel the same way on both of its faces: by beam direction alone a lost robot's
+        scans matched far faces, 0.2 m off), and their normals must constrain every direction by
+        ``reloc_min_constraint`` (along one wall the score changes only where the map's knowledge of
+        the wall ends, not where the wall does)."""
         cfg = self.config
         guess = tuple(float(v) for v in guess)
         if px.size < cfg.reloc_min_points:
             return RelocResult(guess, False, f"{px.size} usable end points (< {cfg.reloc_min_points})")
         if px.size > cfg.reloc_points:
             k = np.linspace(0, px.size - 1, cfg.reloc_points).round().astype(int)
-            px, py, beam = px[k], py[k], beam[k]
+            px, py, beam, facing = px[k], py[k], beam[k], facing[k]
         reach = cfg.reloc_xy if reach is None else reach
         win = self._window(grid, guess, px, py, None, (math.inf, math.inf), reach, turn=True)
         if win is None:
@@ -254,7 +279,36 @@ class CorrelativeMatcher:
         bx, by, bt = self._refine_points(win, guess, (bx, by, bt), direction_bin(guess[2] + bt + beam),
                                          cfg.reloc_xy_cells * win.res, cfg.reloc_yaw_step, cfg.fine_steps + 1)
         found = (guess[0] + bx, guess[1] + by, wrap_angle(guess[2] + bt))
-        return RelocResult(found, True, "", top, runner, n_in / px.size)
+        on_map = self._on_map(win, found, beam)
+        faces = self._window(grid, guess, px, py, None, (math.inf, math.inf), reach, turn=True, facing=True)
+        facing_share = float(np.mean(self._on_map(faces, found, facing)[on_map])) if on_map.any() else 0.0
+        constraint = self._constraint(found[2] + facing[on_map])
+        result = partial(RelocResult, guess, False, score=top, runner_up=runner, inliers=n_in / px.size,
+                         facing=facing_share, constraint=constraint)
+        if facing_share < cfg.reloc_min_facing:
+            return result(f"{100 * facing_share:.0f} % of the end points on the map lie on surfaces facing their way "
+                          f"(< {100 * cfg.reloc_min_facing:.0f} %): the far faces of thin walls")
+        if constraint < cfg.reloc_min_constraint:
+            return result(f"the end points on the map constrain one direction by {constraint:.2f} "
+                          f"(< {cfg.reloc_min_constraint}): one wall")
+        return RelocResult(found, True, "", top, runner, n_in / px.size, facing_share, constraint)
+
+    def _on_map(self, win: "_Window", pose, direction: np.ndarray) -> np.ndarray:
+        """Which end points lie within 2σ of the map at ``pose``, each scored in its ``direction``'s
+        sector of ``win``."""
+        _, hp, wp = win.field.shape
+        u, v = win.to_field(np.array(pose[0]), np.array(pose[1]), np.array(pose[2]))
+        iu = np.clip(np.rint(u).astype(np.int64), 0, wp - 1)
+        iv = np.clip(np.rint(v).astype(np.int64), 0, hp - 1)
+        return win.field[direction_bin(pose[2] + direction), iv, iu] >= self._inlier_level()
+
+    @staticmethod
+    def _constraint(normals: np.ndarray) -> float:
+        """How well end points on surfaces with these normals (rad) constrain a position in its
+        weakest direction: the smallest eigenvalue of the mean n·nᵀ."""
+        c, s = np.cos(normals), np.sin(normals)
+        info = np.array([[c @ c, c @ s], [c @ s, s @ s]]) / max(normals.size, 1)
+        return float(np.linalg.eigvalsh(info)[0])
 
     def _refine(self, win: "_Window", guess, weight: float, best) -> Tuple[float, float, float]:
         """Bilinear scoring (weighted, plus the motion prior) around the coarse ``best``."""
@@ -286,10 +340,11 @@ class CorrelativeMatcher:
         return math.log(p + (1 - p) * math.exp(-2.0))
 
     def _window(self, grid: LogOddsGrid, guess, px, py, sector, prior, shift: Optional[float] = None,
-                turn: bool = False) -> Optional["_Window"]:
-        """The likelihood field around the end points at ``guess``, padded for translations up to
-        ``shift`` m (default ``search_xy``) and, with ``turn``, for any rotation about the robot; None
-        when the map there is still empty."""
+                turn: bool = False, facing: bool = False) -> Optional["_Window"]:
+        """The likelihood field around the end points at ``guess`` (by beam direction, with
+        ``facing`` by the direction surfaces face), padded for translations up to ``shift`` m
+        (default ``search_xy``) and, with ``turn``, for any rotation about the robot; None when the
+        map there is still empty."""
         cfg = self.config
         res = grid.spec.resolution
         shift = cfg.search_xy if shift is None else shift
@@ -302,7 +357,8 @@ class CorrelativeMatcher:
             wx, wy = np.array([guess[0] - r, guess[0] + r]), np.array([guess[1] - r, guess[1] + r])
         margin = shift + 3 * cfg.sigma + 2 * res
         field, (i0, j0) = grid.likelihood_window((wx.min() - margin, wy.min() - margin),
-                                                 (wx.max() + margin, wy.max() + margin), cfg.sigma, cfg.p_random)
+                                                 (wx.max() + margin, wy.max() + margin), cfg.sigma, cfg.p_random,
+                                                 facing)
         floor = math.log(cfg.p_random)
         if not np.any(field > floor + 1e-6):
             return None
@@ -345,19 +401,6 @@ class CorrelativeMatcher:
         iu = np.clip(np.rint(u).astype(np.int64), 0, wp - 1)
         iv = np.clip(np.rint(v).astype(np.int64), 0, hp - 1)
         return float(np.mean(win.field[win.sector, iv, iu] >= self._inlier_level()))
-
-    def _not_grazing(self, r: np.ndarray, a: np.ndarray, use: np.ndarray) -> np.ndarray:
-        """True for end points whose surface (through both neighbouring end points, beams in angle
-        order around the circle) faces the beam within ``min_incidence_cos``; isolated points fail."""
-        rr = np.where(use, r, np.nan)
-        x, y = rr * np.cos(a), rr * np.sin(a)
-        tx = np.roll(x, -1) - np.roll(x, 1)
-        ty = np.roll(y, -1) - np.roll(y, 1)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            t = np.hypot(tx, ty)
-            gap = t > 4.0 * rr * np.abs(np.roll(a, -1) - np.roll(a, 1)) + 0.1  # a depth discontinuity
-            cos_inc = np.abs(np.cos(a) * ty - np.sin(a) * tx) / t
-            return np.isfinite(cos_inc) & (cos_inc >= self.config.min_incidence_cos) & ~gap
 
     @staticmethod
     def _score_bilinear(field: np.ndarray, sector: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
