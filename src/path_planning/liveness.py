@@ -3,12 +3,12 @@
 holds, and the robots waiting on it treat it as parked where it stands. Both clocks, because at
 rtf 0 the simulator runs 20-50x real time: a live planner on a loaded host can miss 2 s of sim time
 between two announcements, but not a second of wall time. :meth:`changes` reports each transition
-once, for the log. ROS-free (the caller passes both times).
+once, for the log. ``ClockWatch`` does the same for sim time itself. ROS-free (the caller passes both times).
 """
 from __future__ import annotations
 
 import math
-from typing import Dict, List, Tuple
+from typing import Dict, List, Optional, Tuple
 
 DEFAULT_TIMEOUT = 2.0        # s of sim time; peers announce every 0.2 s of sim time
 DEFAULT_WALL_TIMEOUT = 1.0   # s of wall time
@@ -46,3 +46,44 @@ class Liveness:
                 self._silent[name] = now
                 out.append((name, now, t - last[0]))
         return out
+
+
+class ClockWatch:
+    """Whether sim time runs, is *held* by a live simulator (it waits for a slow node at rtf 0 and
+    says so: :meth:`held`) or has *stopped* (no /clock and no word from the simulator for ``timeout``
+    s of wall time: it died or hangs). :meth:`check`, called with the current sim and wall times,
+    returns the transition to report, once: ``"held"``, ``"stopped"``, ``"still stopped"`` (every
+    ``remind`` s while it stays stopped) or ``"back"``; None otherwise. Only ``"stopped"`` should
+    stop a robot: a robot stopped while the simulator holds would change the run it holds for."""
+
+    def __init__(self, timeout: float, t: float, wall: float, remind: float = 30.0):
+        self.timeout, self.remind = timeout, remind
+        self.state = "running"
+        self.seen, self.since = t, wall      # the last sim time seen, and when (wall) it changed
+        self.why = ""                        # what the simulator said it waits for
+        self._heard: Optional[float] = None  # wall time of its last word
+        self._told = 0.0
+
+    def held(self, wall: float, why: str) -> None:
+        """The simulator said it holds sim time (``why``: whom it waits for)."""
+        self._heard, self.why = wall, why
+
+    def check(self, t: float, wall: float) -> Optional[str]:
+        if t != self.seen:
+            was, self.state = self.state, "running"
+            self.seen, self.since = t, wall
+            return "back" if was == "stopped" else None
+        if wall - self.since < self.timeout:
+            return None
+        if self._heard is not None and wall - self._heard < self.timeout:
+            if self.state == "held":
+                return None
+            self.state = "held"
+            return "held"
+        if self.state != "stopped":
+            self.state, self._told = "stopped", wall
+            return "stopped"
+        if wall - self._told >= self.remind:
+            self._told = wall
+            return "still stopped"
+        return None

@@ -131,3 +131,20 @@ def test_hold_waits_for_the_mapper_from_another_thread_and_lets_go_when_it_leave
     ml.published("r1", 1.4)
     took, warned = _waiter(ml, 1.6, cond, connected=lambda n: False)
     assert took < 0.01 and not warned and ml.late(1.6) == []
+
+
+def test_a_long_hold_says_whom_it_waits_for_every_half_second_and_a_short_one_says_nothing():
+    cond = threading.Condition()
+    ml = MapperLockstep(["r1"], period=0.2)
+    ml.mapped("r1", 0.8)
+    ml.published("r1", 1.0)
+    beats = []
+    hold(ml, 1.2, cond, 1.3, lambda n: True, lambda: False, lambda s: None, beat=beats.append)
+    assert beats == ["the mapper to finish r1's scan at t=1.00 s"] * 2   # at 0.5 and 1.0 s, timeout at 1.3
+    ls = Lockstep(["r1"], lag=0.06)
+    ls.command("r1", 1.0, 0.2, 0.0)
+    beats.clear()
+    hold(ls, 1.06, cond, 0.3, lambda n: True, lambda: False, lambda s: None, beat=beats.append)
+    assert beats == []
+    hold(ls, 1.2, cond, 0.6, lambda n: True, lambda: False, lambda s: None, beat=beats.append)
+    assert beats == ["r1's next cmd_vel"]

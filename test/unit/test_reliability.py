@@ -6,7 +6,7 @@ import os
 import numpy as np
 import pytest
 
-from path_planning.liveness import Liveness
+from path_planning.liveness import ClockWatch, Liveness
 from path_planning.mission import Mission, State
 from path_planning.obstacle_layer import ObstacleLayer, ObstacleLayerParams
 from path_planning.params import load_params
@@ -93,6 +93,25 @@ def scan_of(boxes, sensor, beams=360, max_range=3.5):
 
 WALL = Box("known", 2.075, 0.0, 0.15, 4.0)
 UNKNOWN = Box("unknown", 1.0, 0.0, 0.15, 1.0)
+
+
+def test_sim_time_that_stands_still_is_held_while_the_simulator_says_so_and_stopped_when_it_does_not():
+    w = ClockWatch(timeout=2.0, t=5.0, wall=100.0, remind=30.0)
+    assert w.check(5.0, 101.9) is None                      # not yet
+    w.held(101.5, "the mapper to finish r1's scan at t=4.80 s")
+    assert w.check(5.0, 102.0) == "held" and w.state == "held"
+    assert w.check(5.0, 103.0) is None                      # told once
+    w.held(103.4, "the mapper to finish r1's scan at t=4.80 s")
+    assert w.check(5.0, 105.0) is None                      # still its word within the timeout
+    assert w.check(5.0, 105.5) == "stopped"                 # word stopped too: it died while holding
+    assert w.check(5.0, 120.0) is None
+    assert w.check(5.0, 135.5) == "still stopped"
+    assert w.check(5.2, 136.0) == "back" and w.state == "running"
+    assert w.check(5.2, 137.0) is None
+    assert w.check(5.2, 138.0) == "stopped"                 # no word for 2 s: stopped, not held
+    w.held(138.1, "r1's next cmd_vel")
+    assert w.check(5.2, 138.2) == "held"                    # alive after all: held (the robot was stopped)
+    assert w.check(5.3, 139.0) is None                      # held -> running is not news
 
 
 def test_layer_marks_what_the_world_lacks_and_forgets_it_when_seen_free():

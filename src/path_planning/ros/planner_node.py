@@ -452,7 +452,8 @@ class PlannerNode:
         if self.goal_param is not None:
             self.start_goal(self.goal_param, pose)
         rate = SimRate(self.rate_hz)
-        guard = TimeGuard(self.robot, self._stop)
+        # the simulator's ~holding, beside its ~contacts
+        guard = TimeGuard(self.robot, self._stop, self.contacts_topic.rsplit("/", 1)[0] + "/holding")
         last_reserved = last_tick = rospy.get_time()
         was_driving = stale = False
         while not rospy.is_shutdown():

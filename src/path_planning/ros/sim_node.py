@@ -19,7 +19,9 @@ layers do; service ``~add_box`` (path_planning/AddBox, for tests, scripts and th
 answers with its name or why not, then publishes the point on ``/clicked_point`` for the planners. Contacts: ``~contacts``
 (diagnostic_msgs/DiagnosticArray, latched, one status per robot with its running count).
 At ``rtf`` 0 the loop runs in lockstep with the robots' controllers and with a mapper that reports on
-``/rX/scan_mapped`` (std_msgs/Header: the last scan it is done with; ``sim/lockstep.py``).
+``/rX/scan_mapped`` (std_msgs/Header: the last scan it is done with; ``sim/lockstep.py``); while a
+hold lasts over half a second of wall time, ``~holding`` (std_msgs/String) says every half second
+whom it waits for, so that nodes on /clock tell a held simulator from a dead one.
 """
 from __future__ import annotations
 
@@ -35,7 +37,7 @@ from geometry_msgs.msg import PointStamped, PoseWithCovarianceStamped, Transform
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState, LaserScan
-from std_msgs.msg import Header
+from std_msgs.msg import Header, String
 from std_srvs.srv import Empty, EmptyResponse
 from tf2_msgs.msg import TFMessage
 
@@ -168,6 +170,7 @@ class SimNode:
         self.clock_pub = publisher("/clock", Clock, None if sync else 10)
         self.tf_pub = publisher("/tf", TFMessage, None if sync else 100)
         self.contacts_pub = rospy.Publisher("~contacts", DiagnosticArray, queue_size=10, latch=True)
+        self.holding_pub = rospy.Publisher("~holding", String, queue_size=1)
         frames = read_frames(params.urdf)
         self.io = {n: _RobotIO(n, params, sim.lidar, frames) for n in sim.robot_names}
         # one TFMessage for every robot's map -> odom and odom -> base_footprint, the same with the
@@ -325,7 +328,7 @@ class SimNode:
         hold(self.lockstep, t, self._lock, self.params.lockstep_timeout,
              connected=lambda n: self._cmd_subs[n].get_num_connections() > 0,
              stop=lambda: rospy.is_shutdown() or bool(self._requests),
-             warn=lambda s: rospy.logwarn("sim: %s", s))
+             warn=lambda s: rospy.logwarn("sim: %s", s), beat=lambda s: self._beat(t, s))
 
     def _hold_mapper(self, t: float) -> None:
         """Lockstep with the mapper: before the scans at sim time ``t`` go out, wait until it is done
@@ -338,10 +341,15 @@ class SimNode:
             hold(self.mapper_lock, t, self._lock, self.params.mapper_timeout,
                  connected=lambda n: self._mapped_subs[n].get_num_connections() > 0,
                  stop=lambda: rospy.is_shutdown() or bool(self._requests),
-                 warn=lambda s: rospy.logwarn("sim: %s", s))
+                 warn=lambda s: rospy.logwarn("sim: %s", s), beat=lambda s: self._beat(t, s))
         with self._lock:
             for n in self.sim.robot_names:
                 self.mapper_lock.published(n, t)
+
+    def _beat(self, t: float, waiting_for: str) -> None:
+        """A long hold goes on: say so on ~holding, so that nodes on /clock do not take the
+        simulator for dead (faults.TimeGuard)."""
+        self.holding_pub.publish(String(f"sim time held at t={t:.2f} s, waiting for {waiting_for}"))
 
     def _publish_clock(self, t: float):
         """Publish /clock at ``t`` unless it already says so; the stamp."""

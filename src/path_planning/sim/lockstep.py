@@ -14,6 +14,7 @@ same for a mapper's scans (one scan period at most). ROS-free: the simulator nod
 """
 from __future__ import annotations
 
+import math
 import threading
 import time
 from dataclasses import dataclass
@@ -62,6 +63,9 @@ class Lockstep:
     def lag(self, name: str) -> float:
         return self._robots[name].lag
 
+    def waiting_for(self, name: str) -> str:
+        return f"{name}'s next cmd_vel"
+
 
 class MapperLockstep:
     """Lockstep with a mapper: at a scan tick the simulator holds until the mapper is done with
@@ -106,6 +110,9 @@ class MapperLockstep:
                 if done is not None and self._waived[n] is None and self._sent[n] is not None
                 and done < self._sent[n] - _EPS and t >= self._sent[n] + self.period - _EPS]
 
+    def waiting_for(self, name: str) -> str:
+        return f"the mapper to finish {name}'s scan at t={self._sent[name]:.2f} s"
+
     def timed_out(self, name: str) -> str:
         """The wait for ``name``'s mapper timed out: run on without it until it is done with the scan
         it was due to finish; what happened."""
@@ -115,15 +122,23 @@ class MapperLockstep:
                 f"scans it misses meanwhile are not mapped")
 
 
+BEAT_EVERY = 0.5   # s of wall time between two "still holding" calls of a long hold
+
+
 def hold(who, t: float, cond: threading.Condition, timeout: float, connected: Callable[[str], bool],
-         stop: Callable[[], bool], warn: Callable[[str], None]) -> None:
+         stop: Callable[[], bool], warn: Callable[[str], None],
+         beat: Optional[Callable[[str], None]] = None) -> None:
     """Block until ``who`` (a Lockstep or MapperLockstep) has no one late at sim time ``t``: the
     awaited message came (recorded under ``cond``, which is notified), its sender left (``connected``
     false: ``release``), or ``timeout`` s of wall time passed (``timed_out``, told to ``warn``);
     ``stop`` true ends the wait. Lateness is checked under ``cond`` before every wait, so a message
     that came while the caller published /clock is not waited for (a lost wake-up: one hold in a
-    hundred took a whole 50 ms slice, and holds were most of a two-robot run's wall time)."""
-    deadline = time.monotonic() + timeout
+    hundred took a whole 50 ms slice, and holds were most of a two-robot run's wall time).
+    A hold longer than ``BEAT_EVERY`` s tells ``beat`` whom it waits for, and again every
+    ``BEAT_EVERY`` s: the nodes on /clock can tell a simulator that holds sim time from one that
+    died."""
+    start = time.monotonic()
+    deadline, next_beat = start + timeout, start + BEAT_EVERY if beat is not None else math.inf
     while not stop():
         with cond:
             late = who.late(t)
@@ -136,10 +151,14 @@ def hold(who, t: float, cond: threading.Condition, timeout: float, connected: Ca
             late = who.late(t)
             if not late:
                 return
-            left = deadline - time.monotonic()
+            wall = time.monotonic()
+            if wall >= next_beat:
+                beat(", ".join(who.waiting_for(n) for n in late))
+                next_beat = wall + BEAT_EVERY
+            left = deadline - wall
             if left <= 0:
                 for n in late:
                     warn(who.timed_out(n))
                 deadline = time.monotonic() + timeout
                 continue
-            cond.wait(min(left, 0.05))
+            cond.wait(min(left, next_beat - wall, 0.05))
