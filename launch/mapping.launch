@@ -37,6 +37,8 @@
   <arg name="frontiers" value="$(eval explore == 'frontiers')"/>
 
   <param name="/use_sim_time" value="true"/>
+  <!-- at rtf 0 the simulator's first scans wait until the mapper listens (it may take seconds to start) -->
+  <param name="sim/await_mapper" value="true"/>
   <arg name="map_tf" value="$(eval not publish_tf)"/>
   <arg name="planners" value="$(eval 'none' if not frontiers else robots.strip('[]').replace(',', ' '))"/>
   <node pkg="path_planning" type="fleet" name="fleet" output="screen" required="true"

@@ -2,7 +2,7 @@
 import threading
 import time
 
-from path_planning.sim.lockstep import Lockstep, MapperLockstep, hold
+from path_planning.sim.lockstep import Lockstep, MapperLockstep, MapperStart, hold
 
 
 def test_a_driven_robot_holds_the_sim_its_lag_after_its_last_command():
@@ -148,3 +148,30 @@ def test_a_long_hold_says_whom_it_waits_for_every_half_second_and_a_short_one_sa
     assert beats == []
     hold(ls, 1.2, cond, 0.6, lambda n: True, lambda: False, lambda s: None, beat=beats.append)
     assert beats == ["r1's next cmd_vel"]
+
+
+def test_a_mapper_on_its_way_holds_the_first_scans_until_it_listens_then_each_scan_from_the_next():
+    cond = threading.Condition()
+    ml = MapperLockstep(["r1", "r2"], period=0.2)
+    start = MapperStart(ml)
+    assert start.late(0.2) == ["mapper"] and start.waiting_for("mapper") == "the mapper to start"
+
+    def later():
+        time.sleep(0.2)
+        with cond:
+            ml.mapped("r1", 0.0)          # "done with none": it listens
+            cond.notify()
+    threading.Thread(target=later).start()
+    took, warned = _waiter(start, 0.2, cond)
+    assert 0.05 < took < 0.5 and not warned and start.late(0.2) == []
+    ml.published("r1", 0.2)
+    assert ml.late(0.4) == ["r1"]         # the first scan it heard is awaited
+    ml.published("r1", 0.4)
+    ml.release("r1")
+    ml.mapped("r1", 0.0)                  # a mapper that starts mid-run: the scan sent before is not awaited
+    assert ml.late(0.6) == []
+    ml.published("r1", 0.6)
+    assert ml.late(0.8) == ["r1"]
+    gone = MapperStart(MapperLockstep(["r1"], period=0.2))
+    took, warned = _waiter(gone, 0.2, cond, timeout=0.1)
+    assert len(warned) == 1 and "no mapper started" in warned[0] and gone.late(0.4) == []

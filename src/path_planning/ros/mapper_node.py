@@ -11,10 +11,10 @@ that returned nothing clears that far (open space becomes known; exploration nee
 match for that distance is lost: its scans go in provisionally until it relocalizes against the map
 without them; the mapper logs both as warnings).
 ``/<robot>/scan_mapped`` (std_msgs/Header, per scan: the header of the last scan it is done with,
-mapped or skipped; stamp 0 as its first scan comes in): the simulator at rtf 0 waits for it before the next scan, so none is dropped
-while the mapper is busy. Scans it missed (a gap of more than one ``scan_time`` between stamps) and
+mapped or skipped; stamp 0 once it listens to the scans and as its first scan comes in): the simulator
+at rtf 0 waits for it before the next scan, so none is dropped while the mapper is busy. Scans it missed (a gap of more than one ``scan_time`` between stamps) and
 skipped (no transform) are warnings; latched ``~scans`` (std_msgs/String, JSON, with each /map):
-per robot the scans ``mapped``, ``missed`` and ``skipped`` so far.
+per robot the scans ``mapped``, ``missed`` and ``skipped`` so far and the stamp of the ``first``.
 """
 from __future__ import annotations
 
@@ -89,19 +89,34 @@ class MapperNode:
         self.pose_pubs = {r: rospy.Publisher(f"/{r}/mapped_pose", PoseStamped, queue_size=5) for r in self.robots}
         self.done_pubs = {r: rospy.Publisher(f"/{r}/scan_mapped", Header, queue_size=5) for r in self.robots}
         self.counts_pub = rospy.Publisher("~scans", String, queue_size=1, latch=True)
-        self.counts = {r: {"mapped": 0, "missed": 0, "skipped": 0} for r in self.robots}
+        self.counts = {r: {"mapped": 0, "missed": 0, "skipped": 0, "first": None} for r in self.robots}
         self.last_stamp = {}
         self.dirty = False
         self.last_map = rospy.Time(0)
-        for r in self.robots:
-            rospy.Subscriber(f"/{r}/scan", LaserScan, self.on_scan, callback_args=r, queue_size=1,
-                             buff_size=1 << 16)
+        self.scan_subs = [rospy.Subscriber(f"/{r}/scan", LaserScan, self.on_scan, callback_args=r, queue_size=1,
+                                           buff_size=1 << 16) for r in self.robots]
+        threading.Thread(target=self.announce, name="mapper-announce", daemon=True).start()
         rospy.Timer(rospy.Duration(self.interval), self.publish_map)
         if self.publish_tf:
             rospy.Timer(rospy.Duration(0.05), self.publish_transforms)
         rospy.loginfo("mapper: robots %s, pose correction %s (relocalization %s), /map every %.1f s, %s map -> rX/odom",
                       self.robots, "on" if correct else "off", "on" if config.relocalize else "off", self.interval,
                       "publishing" if self.publish_tf else "not publishing")
+
+    def announce(self) -> None:
+        """Once every scan subscription and tf are connected, "done with none" on each robot's
+        scan_mapped: a simulator waiting for the mapper to start (``await_mapper``) sends its first
+        scans then, and none is lost or skipped by a mapper that was still starting (wall time: sim
+        time may stand still)."""
+        subs = self.scan_subs + [self.listener.tf_sub, self.listener.tf_static_sub]
+        while not rospy.is_shutdown() and not all(sub.get_num_connections() > 0 for sub in subs):
+            time.sleep(0.05)
+        deadline = time.monotonic() + 2.0   # the simulator's subscriptions to ours, connecting meanwhile
+        while (not rospy.is_shutdown() and time.monotonic() < deadline
+               and not all(pub.get_num_connections() > 0 for pub in self.done_pubs.values())):
+            time.sleep(0.05)
+        for pub in self.done_pubs.values():
+            pub.publish(Header())
 
     def on_scan(self, scan: LaserScan, robot: str) -> None:
         if robot not in self.last_stamp:   # the first scan takes long: "done with none yet" lets the
@@ -124,6 +139,9 @@ class MapperNode:
         was busy): counted from the gap to the previous stamp, and warned."""
         t = scan.header.stamp.to_sec()
         last, self.last_stamp[robot] = self.last_stamp.get(robot), t
+        if last is None:
+            self.counts[robot]["first"] = t
+            rospy.loginfo("%s mapper: first scan at t=%.2f s", robot, t)
         if last is None or not scan.scan_time > 0 or t <= last:
             return
         missed = int(round((t - last) / scan.scan_time)) - 1

@@ -51,7 +51,7 @@ except ImportError as exc:   # a checkout newer than its build
 from path_planning.ros.conversions import set_yaw, stamp_of, yaw_of
 from path_planning.ros.faults import init_node
 from path_planning.ros.topics import publisher
-from path_planning.sim.lockstep import Lockstep, MapperLockstep, hold
+from path_planning.sim.lockstep import Lockstep, MapperLockstep, MapperStart, hold
 from path_planning.sim.params import SimParams, resolve_paths, robots_to_list
 from path_planning.sim.robot import LEFT_JOINT, RIGHT_JOINT, LinkFrame, Pose2D, read_frames
 from path_planning.world import load_world
@@ -162,6 +162,8 @@ class SimNode:
         # ... and each scan for the mapper to be done with the robot's previous one
         self.mapper_lock = (MapperLockstep(sim.robot_names, 1.0 / params.lidar_rate)
                             if self.lockstep is not None and params.mapper_timeout > 0 else None)
+        self.mapper_start = (MapperStart(self.mapper_lock)
+                             if self.mapper_lock is not None and params.await_mapper else None)
         self._mapped_subs = {n: rospy.Subscriber(f"/{n}/scan_mapped", Header, self._on_scan_mapped, callback_args=n,
                                                  queue_size=10) for n in sim.robot_names} if self.mapper_lock else {}
         self._commands: Dict[str, Tuple[float, float]] = {}
@@ -197,7 +199,8 @@ class SimNode:
         self._publish_contacts(None, 0.0)
         if self.mapper_lock:
             rospy.loginfo("sim: lockstep with a mapper reporting on /rX/scan_mapped: each scan waits until it is "
-                          "done with the robot's previous one (up to %g s of wall time)", params.mapper_timeout)
+                          "done with the robot's previous one (up to %g s of wall time)%s", params.mapper_timeout,
+                          "; the first wait until it listens" if self.mapper_start else "")
         rospy.loginfo("sim: %d robot(s) %s in %s (%d walls), rtf %s%s, physics %.0f Hz, odom %.0f Hz "
                       "(wheel tf %.0f Hz), lidar %.0f Hz, /clock %.0f Hz (%s publishing); map -> rX/odom is perfect localization",
                       len(sim.robot_names), robots_to_list(params.robots), sim.world.source,
@@ -334,6 +337,12 @@ class SimNode:
         """Lockstep with the mapper: before the scans at sim time ``t`` go out, wait until it is done
         with each robot's previous one (/clock says ``t`` first, so a tf lookup waiting in sim time
         ends), then record them as sent (before they are: a fast reply is not lost)."""
+        if self.mapper_start is not None:   # the first scans: once the mapper listens
+            start, self.mapper_start = self.mapper_start, None
+            self._publish_clock(t)
+            hold(start, t, self._lock, self.params.mapper_timeout, connected=lambda n: True,
+                 stop=lambda: rospy.is_shutdown() or bool(self._requests),
+                 warn=lambda s: rospy.logwarn("sim: %s", s), beat=lambda s: self._beat(t, s))
         with self._lock:
             late = self.mapper_lock.late(t)
         if late:

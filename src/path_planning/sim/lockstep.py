@@ -9,7 +9,8 @@ next one arrives. A robot at rest, or whose controller went away, holds nothing.
 No controller rate is configured here: a controller slower than ``lag`` makes the wait time out
 (``timeout`` s of wall time), which doubles that robot's lag (up to ``max_lag``, then it holds nothing)
 and says so; the lag is back to ``lag`` once the robot is told to stop. ``MapperLockstep`` does the
-same for a mapper's scans (one scan period at most). ROS-free: the simulator node calls ``command``
+same for a mapper's scans (one scan period at most), and ``MapperStart`` for a mapper that is
+still starting. ROS-free: the simulator node calls ``command``
 / ``mapped`` from its callbacks (under a lock) and ``late`` / ``hold`` from its loop.
 """
 from __future__ import annotations
@@ -93,6 +94,8 @@ class MapperLockstep:
         """The mapper is done with ``name``'s scan stamped ``t`` (call under the wait's condition and
         notify it)."""
         done = self._done[name]
+        if done is None and t <= _EPS:   # "done with none": it listens from now on; a scan sent before may
+            self._sent[name] = None      # not have reached it, so the next is the first one awaited
         self._done[name] = t if done is None else max(done, t)
         waived = self._waived[name]
         if waived is not None and t >= waived - _EPS:
@@ -113,6 +116,10 @@ class MapperLockstep:
     def waiting_for(self, name: str) -> str:
         return f"the mapper to finish {name}'s scan at t={self._sent[name]:.2f} s"
 
+    def started(self) -> bool:
+        """The mapper has reported on some robot."""
+        return any(done is not None for done in self._done.values())
+
     def timed_out(self, name: str) -> str:
         """The wait for ``name``'s mapper timed out: run on without it until it is done with the scan
         it was due to finish; what happened."""
@@ -120,6 +127,30 @@ class MapperLockstep:
         return (f"{name}: the mapper is not done with its scan at t={self._sent[name]:.2f} s (last done "
                 f"{self._done[name]:.2f} s): the simulator runs on without it until it catches up; "
                 f"scans it misses meanwhile are not mapped")
+
+
+class MapperStart:
+    """A mapper is on its way (it may take seconds to start): the first scans wait until it reports
+    on some robot (it says "done with none" once it listens to the scans), so that none goes out
+    unheard. A timeout lets the simulation run on without it (the mapper is followed from whenever
+    it reports)."""
+
+    def __init__(self, mapper: MapperLockstep):
+        self.mapper = mapper
+        self.gave_up = False
+
+    def late(self, t: float) -> List[str]:
+        return [] if self.gave_up or self.mapper.started() else ["mapper"]
+
+    def release(self, name: str) -> None:
+        self.gave_up = True
+
+    def waiting_for(self, name: str) -> str:
+        return "the mapper to start"
+
+    def timed_out(self, name: str) -> str:
+        self.gave_up = True
+        return "no mapper started: the simulator runs on; scans it misses before it starts are not mapped"
 
 
 BEAT_EVERY = 0.5   # s of wall time between two "still holding" calls of a long hold

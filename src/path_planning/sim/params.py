@@ -45,6 +45,8 @@ class SimParams:
                                           #   on /rX/scan_mapped is done with that robot's previous one (a
                                           #   relocalization takes seconds); longer, the simulator runs on for
                                           #   that robot until the mapper catches up (warned); 0 (or lockstep_lag 0): never wait for it
+    await_mapper: bool = False            # at rtf 0 with the mapper wait on: a mapper is on its way (mapping.launch);
+                                          #   the first scans wait until it listens (up to mapper_timeout)
     gui: bool = False                     # open the pybullet window instead of DIRECT mode
     physics_rate: float = 120.0           # Hz, physics steps per simulated second (240 Hz cost the core 36 % more
                                           #   CPU with 8 robots for the same contacts: bench/results/determinism.md)
