@@ -63,6 +63,7 @@ class ClockWatch:
         self.why = ""                        # what the simulator said it waits for
         self._heard: Optional[float] = None  # wall time of its last word
         self._told = 0.0
+        self._stopped = False                # reported stopped since sim time last moved
 
     def held(self, wall: float, why: str) -> None:
         """The simulator said it holds sim time (``why``: whom it waits for)."""
@@ -70,9 +71,9 @@ class ClockWatch:
 
     def check(self, t: float, wall: float) -> Optional[str]:
         if t != self.seen:
-            was, self.state = self.state, "running"
+            stopped, self.state, self._stopped = self._stopped, "running", False
             self.seen, self.since = t, wall
-            return "back" if was == "stopped" else None
+            return "back" if stopped else None
         if wall - self.since < self.timeout:
             return None
         if self._heard is not None and wall - self._heard < self.timeout:
@@ -81,7 +82,7 @@ class ClockWatch:
             self.state = "held"
             return "held"
         if self.state != "stopped":
-            self.state, self._told = "stopped", wall
+            self.state, self._told, self._stopped = "stopped", wall, True
             return "stopped"
         if wall - self._told >= self.remind:
             self._told = wall

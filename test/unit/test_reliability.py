@@ -111,7 +111,10 @@ def test_sim_time_that_stands_still_is_held_while_the_simulator_says_so_and_stop
     assert w.check(5.2, 138.0) == "stopped"                 # no word for 2 s: stopped, not held
     w.held(138.1, "r1's next cmd_vel")
     assert w.check(5.2, 138.2) == "held"                    # alive after all: held (the robot was stopped)
-    assert w.check(5.3, 139.0) is None                      # held -> running is not news
+    assert w.check(5.3, 139.0) == "back"                    # it had been reported stopped
+    w.held(139.5, "r1's next cmd_vel")
+    assert w.check(5.3, 141.2) == "held"
+    assert w.check(5.4, 141.5) is None                      # held -> running is not news
 
 
 def test_layer_marks_what_the_world_lacks_and_forgets_it_when_seen_free():
