@@ -9,7 +9,9 @@ when move_base aborts it, when the robot gets no closer to it for ``~progress_ti
 reached (a frontier left where a robot stood cannot be seen from there); a robot whose frontier got
 explored on the way is sent to the next one. When no frontier is left
 (on two successive maps), the robots stop, the map is saved to ``~map_file`` (map_saver format)
-and the node exits; after ``~max_time`` s it stops regardless, saying what was left.
+and the node exits; after ``~max_time`` s it stops regardless, saying what was left. No new map for
+``~map_timeout`` s of sim time (the mapper stopped or died) ends the exploration unfinished: an
+error, the robots stopped, no map saved, exit status 1.
 
 Frontier parameters (private, all optional): ``~potential_scale``, ``~gain_scale``,
 ``~min_frontier_size``, ``~clearance``, ``~goal_reach``, ``~separation``, ``~blacklist_radius``,
@@ -39,7 +41,8 @@ from path_planning.ros.fleet_peers import fleet_names
 from path_planning.ros.map_msgs import from_msg
 from path_planning.ros.faults import init_node
 
-NODE_KEYS = {"robots", "map_topic", "map_file", "planner_frequency", "progress_timeout", "max_time", "frame_id"}
+NODE_KEYS = {"robots", "map_topic", "map_file", "planner_frequency", "progress_timeout", "max_time", "frame_id",
+             "map_timeout"}
 FRONTIER_KEYS = {f.name for f in fields(FrontierParams)}
 ENDED = {GoalStatus.ABORTED: "aborted", GoalStatus.REJECTED: "rejected", GoalStatus.LOST: "lost"}
 
@@ -78,12 +81,15 @@ class FrontierExplorerNode:
         self.period = 1.0 / float(raw.get("planner_frequency", 1.0))
         self.progress_timeout = float(raw.get("progress_timeout", 30.0))
         self.max_time = float(raw.get("max_time", 1800.0))
-        if not (self.period > 0 and self.progress_timeout > 0 and self.max_time > 0):
-            raise ParamError("~planner_frequency, ~progress_timeout and ~max_time must be > 0")
+        self.map_timeout = float(raw.get("map_timeout", 30.0))   # the mapper publishes every 2 s of sim time
+        if not (self.period > 0 and self.progress_timeout > 0 and self.max_time > 0 and self.map_timeout > 0):
+            raise ParamError("~planner_frequency, ~progress_timeout, ~max_time and ~map_timeout must be > 0")
         self.tf = tf2_ros.Buffer(rospy.Duration(10.0))
         self.listener = tf2_ros.TransformListener(self.tf)
         self.lock = threading.Lock()
         self.map_msg = None
+        self.map_at = None               # sim time the last map came
+        self.failed = False
         self.blacklist: List[tuple] = []
         self.empty_since = None          # stamp of the first map with no frontier left
         self.done = False
@@ -105,7 +111,7 @@ class FrontierExplorerNode:
 
     def on_map(self, msg: OccupancyGridMsg) -> None:
         with self.lock:
-            self.map_msg = msg
+            self.map_msg, self.map_at = msg, rospy.get_time()
 
     def pose(self, r: str):
         try:
@@ -119,9 +125,16 @@ class FrontierExplorerNode:
         if self.done:
             return
         with self.lock:
-            msg = self.map_msg
+            msg, map_at = self.map_msg, self.map_at
         now = rospy.get_time()
         if msg is None:
+            return
+        if now - map_at > self.map_timeout:
+            rospy.logerr("explorer: no new map on ~map_topic for %.0f s of sim time (~map_timeout %.0f s): the "
+                         "mapper stopped or died; exploration ends unfinished and the map is not saved",
+                         now - map_at, self.map_timeout)
+            self.failed = True
+            self.stop()
             return
         if self.start is None:
             self.start = now
@@ -208,12 +221,16 @@ class FrontierExplorerNode:
         rospy.loginfo("explorer: %s -> frontier of %.1f m at (%.2f, %.2f), %.1f m away, cost %.2f", s.name, f.size,
                       f.goal[0], f.goal[1], f.distance[s.name], f.cost(s.name, self.params))
 
-    def finish(self, fmap: FrontierMap) -> None:
+    def stop(self) -> None:
+        """No more goals: cancel the robots' (their planners stop them)."""
         self.done = True
         self.timer.shutdown()
         for s in self.robots.values():
             if s.goal is not None:
                 s.client.cancel_goal()
+
+    def finish(self, fmap: FrontierMap) -> None:
+        self.stop()
         known = int((fmap.free | (fmap.grid.data >= 65)).sum()) * fmap.res ** 2
         rospy.loginfo("explorer: exploration finished after %.0f s of sim time: %.1f m² known, %s; %d goals "
                       "blacklisted, %d frontiers without a reachable goal", rospy.get_time() - self.start, known,
@@ -227,10 +244,15 @@ class FrontierExplorerNode:
 def main(argv=None):
     init_node("explorer")
     try:
-        FrontierExplorerNode()
+        node = FrontierExplorerNode()
     except (PathPlanningError, TypeError) as exc:   # TypeError: a parameter of the wrong type
         sys.exit(report("explorer", exc, rospy.logfatal))
     except RuntimeError as exc:
         rospy.logfatal(str(exc))
         sys.exit(1)
-    rospy.spin()
+    while not rospy.is_shutdown() and not node.failed:
+        time.sleep(0.2)
+    if node.failed:
+        time.sleep(0.5)   # the cancels go out
+        rospy.signal_shutdown("exploration failed")
+        sys.exit(1)

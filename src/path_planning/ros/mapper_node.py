@@ -93,6 +93,7 @@ class MapperNode:
         self.last_stamp = {}
         self.dirty = False
         self.last_map = rospy.Time(0)
+        self.last_tf_stamp = rospy.Time(0)
         self.scan_subs = [rospy.Subscriber(f"/{r}/scan", LaserScan, self.on_scan, callback_args=r, queue_size=1,
                                            buff_size=1 << 16) for r in self.robots]
         threading.Thread(target=self.announce, name="mapper-announce", daemon=True).start()
@@ -207,6 +208,11 @@ class MapperNode:
         # and the corrections (tuples, replaced whole) are safe to read meanwhile
         corrections = {n: t.map_to_odom for n, t in list(self.mapper.robots.items())}
         stamp = rospy.Time.now() + rospy.Duration(0.1)  # valid a little ahead, as gmapping's
+        if stamp <= self.last_tf_stamp:
+            # a timer catching up on sim time fires again at the same time: tf2 would warn
+            # TF_REPEATED_DATA in every listener (thousands of lines a run)
+            return
+        self.last_tf_stamp = stamp
         out = []
         for name, (x, y, yaw) in corrections.items():
             tf = TransformStamped()
