@@ -7,7 +7,8 @@ gets the cheapest frontier no other robot is heading for, sent as a MoveBase goa
 ``/<robot>/move_base`` (the explorer is an actionlib client like any other). A goal is blacklisted
 when move_base aborts it, when the robot gets no closer to it for ``~progress_timeout`` s, or once
 reached (a frontier left where a robot stood cannot be seen from there); a robot whose frontier got
-explored on the way is sent to the next one. When no frontier is left
+explored on the way is sent to the next one; a robot whose move_base server left (its planner
+died) gets no goals until it is back, and its goal goes to the others. When no frontier is left
 (on two successive maps), the robots stop, the map is saved to ``~map_file`` (map_saver format)
 and the node exits; after ``~max_time`` s it stops regardless, saying what was left. No new map for
 ``~map_timeout`` s of sim time (the mapper stopped or died) ends the exploration unfinished: an
@@ -55,6 +56,11 @@ class Robot:
     best: float = math.inf          # closest it got to the goal, m
     last_progress: float = 0.0      # sim time of the last 0.1 m of progress
     goals: int = 0
+    gone: bool = False              # its move_base server left (its planner died): no goals for it
+
+    def server_connected(self) -> bool:
+        """Its move_base server still takes goals (the goal topic has a subscriber)."""
+        return self.client.action_client.pub_goal.get_num_connections() > 0
 
 
 def read_params():
@@ -144,9 +150,10 @@ class FrontierExplorerNode:
             rospy.logwarn_throttle(10, f"explorer: no pose of {', '.join(missing)} ({self.frame} -> "
                                        f"<robot>/base_footprint): waiting")
             return
+        self._check_servers()
         fmap = FrontierMap(from_msg(msg), poses, self.params)
         retarget = self._follow_up(fmap, poses, now)
-        needing = [r for r, s in self.robots.items() if s.goal is None]
+        needing = [r for r, s in self.robots.items() if s.goal is None and not s.gone]
         kept = {r: s.goal for r, s in self.robots.items() if s.goal is not None}
         got = assign(fmap, needing, kept, self.blacklist, self.params)
         for r, f in got.items():
@@ -164,7 +171,8 @@ class FrontierExplorerNode:
             rospy.logwarn("explorer: ~max_time %.0f s reached with %d frontiers left: stopping", self.max_time, len(left))
             self.finish(fmap)
             return
-        lost = [r for r in self.robots if fmap.start_cells.get(r) is None]   # cannot tell what it reaches
+        lost = [r for r, s in self.robots.items()                             # cannot tell what it reaches
+                if not s.gone and fmap.start_cells.get(r) is None]
         busy = lost or any(s.goal is not None for s in self.robots.values())
         if busy or open_frontiers(fmap, self.blacklist, self.params):
             self.empty_since = None
@@ -172,6 +180,23 @@ class FrontierExplorerNode:
             self.empty_since = msg.header.stamp
         elif msg.header.stamp > self.empty_since:
             self.finish(fmap)
+
+    def _check_servers(self) -> None:
+        """A robot whose move_base server left gets no goals, and its goal is free for the others
+        (not blacklisted: nothing was wrong with it); it is taken back if its server returns."""
+        for r, s in self.robots.items():
+            connected = s.server_connected()
+            if s.gone == connected:
+                s.gone = not connected
+                if s.gone:
+                    rospy.logwarn("explorer: /%s/move_base is gone (its planner died or left): exploring without "
+                                  "%s%s", r, r, "" if s.goal is None else f"; its goal ({s.goal[0]:.2f}, "
+                                  f"{s.goal[1]:.2f}) is free for the others")
+                    s.goal = None
+                else:
+                    rospy.logwarn("explorer: /%s/move_base is back: %s explores again", r, r)
+        if all(s.gone for s in self.robots.values()):
+            rospy.logwarn_throttle(30, "explorer: no robot's move_base is left: waiting for one")
 
     def _follow_up(self, fmap: FrontierMap, poses, now: float) -> List[str]:
         """End, blacklist or keep each robot's goal. Returns the robots whose frontier got explored."""
