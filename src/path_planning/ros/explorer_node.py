@@ -42,6 +42,7 @@ class ExplorerNode:
         self.lock = threading.Lock()
         self.map_msg = None
         self.done = False
+        self.saved = True   # false once a save failed
         self.start = None
         self.cmd_pubs = {r: rospy.Publisher(f"/{r}/cmd_vel", Twist, queue_size=1) for r in self.robots}
         for r in self.robots:
@@ -83,7 +84,7 @@ class ExplorerNode:
         if self.map_file:
             with self.lock:
                 grid = from_msg(self.map_msg)
-            save_map_file(grid, self.map_file, "explorer")
+            self.saved = save_map_file(grid, self.map_file, "explorer")
         rospy.signal_shutdown("exploration finished")
 
 
@@ -104,7 +105,9 @@ def save_map_file(grid, map_file: str, who: str) -> bool:
 def main(argv=None):
     init_node("explorer")
     try:
-        ExplorerNode()
+        node = ExplorerNode()
     except PathPlanningError as exc:
         sys.exit(report("explorer", exc, rospy.logfatal))
     rospy.spin()
+    if not node.saved:   # the map the run was for is lost
+        sys.exit(1)

@@ -12,7 +12,7 @@ died) gets no goals until it is back, and its goal goes to the others. When no f
 (on two successive maps), the robots stop, the map is saved to ``~map_file`` (map_saver format)
 and the node exits; after ``~max_time`` s it stops regardless, saying what was left. No new map for
 ``~map_timeout`` s of sim time (the mapper stopped or died) ends the exploration unfinished: an
-error, the robots stopped, no map saved, exit status 1.
+error, the robots stopped, no map saved, exit status 1; so does a map that cannot be saved.
 
 Frontier parameters (private, all optional): ``~potential_scale``, ``~gain_scale``,
 ``~min_frontier_size``, ``~clearance``, ``~goal_reach``, ``~separation``, ``~blacklist_radius``,
@@ -261,8 +261,8 @@ class FrontierExplorerNode:
                       "blacklisted, %d frontiers without a reachable goal", rospy.get_time() - self.start, known,
                       ", ".join(f"{s.name} {s.goals} goals" for s in self.robots.values()), len(self.blacklist),
                       len(fmap.unreachable))
-        if self.map_file:
-            save_map_file(fmap.grid, self.map_file, "explorer")
+        if self.map_file and not save_map_file(fmap.grid, self.map_file, "explorer"):
+            self.failed = True   # the map the run was for is lost: exit 1
         rospy.signal_shutdown("exploration finished")
 
 
@@ -277,7 +277,7 @@ def main(argv=None):
         sys.exit(1)
     while not rospy.is_shutdown() and not node.failed:
         time.sleep(0.2)
-    if node.failed:
+    if node.failed:   # no new map, or it could not be saved
         time.sleep(0.5)   # the cancels go out
         rospy.signal_shutdown("exploration failed")
         sys.exit(1)
