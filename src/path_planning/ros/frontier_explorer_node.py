@@ -48,10 +48,25 @@ FRONTIER_KEYS = {f.name for f in fields(FrontierParams)}
 ENDED = {GoalStatus.ABORTED: "aborted", GoalStatus.REJECTED: "rejected", GoalStatus.LOST: "lost"}
 
 
+class GoalClient(actionlib.SimpleActionClient):
+    """A SimpleActionClient whose replaced goals end quietly. Sending a robot its next frontier
+    while it drives to the last preempts the last at the server, which then reports it PREEMPTED;
+    SimpleActionClient logs every such report as an error ("Got a transition callback on a goal
+    handle that we're not tracking": nine in 45 s of exploration) although nothing went wrong."""
+
+    def _handle_transition(self, gh):
+        if gh == self.gh:
+            super()._handle_transition(gh)
+
+    def _handle_feedback(self, gh, feedback):
+        if gh == self.gh:
+            super()._handle_feedback(gh, feedback)
+
+
 @dataclass
 class Robot:
     name: str
-    client: actionlib.SimpleActionClient
+    client: GoalClient
     goal: Optional[tuple] = None
     best: float = math.inf          # closest it got to the goal, m
     last_progress: float = 0.0      # sim time of the last 0.1 m of progress
@@ -104,7 +119,7 @@ class FrontierExplorerNode:
                          buff_size=1 << 24)
         self.robots = {}
         for r in names:
-            c = actionlib.SimpleActionClient(f"/{r}/move_base", MoveBaseAction)
+            c = GoalClient(f"/{r}/move_base", MoveBaseAction)
             rospy.loginfo("explorer: waiting for /%s/move_base", r)
             deadline = time.time() + 120.0
             while not c.wait_for_server(rospy.Duration(1.0)):
