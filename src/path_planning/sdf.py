@@ -29,10 +29,17 @@ class SdfError(WorldError):
     """A world or model file that cannot be read; the message names the file and the element."""
 
 
+# Gazebo's stock models that hold nothing in the robots' height band: an unresolved include of one
+# is noted (World.stock), not warned about (every TurtleBot3 world and mundo.world include both).
+STOCK = {"model://ground_plane": "Gazebo's floor (the plane the robots drive on)",
+         "model://sun": "Gazebo's light"}
+
+
 @dataclass
 class SdfContent:
     solids: List[Solid] = field(default_factory=list)
     skipped: List[Tuple[str, str]] = field(default_factory=list)   # (element, why)
+    stock: List[str] = field(default_factory=list)                  # unresolved STOCK includes
     files: List[str] = field(default_factory=list)                  # every file read
     search: List[str] = field(default_factory=list)                 # the model path searched
 
@@ -177,6 +184,9 @@ class SdfReader:
         if not uri:
             raise SdfError(f"{path}: an <include> has no <uri>")
         folder, why = self.resolve(uri, base)
+        if folder is None and uri.rstrip("/") in STOCK:
+            self.out.stock.append(uri.rstrip("/"))
+            return
         if folder is None:
             self.out.skipped.append((f"include {uri}" + (f" (in {'::'.join(scope)})" if scope else ""),
                                      f"unresolved: {why}"))

@@ -121,7 +121,9 @@ class World:
     ``boxes`` holds the SDF's upright boxes and the virtual obstacles; ``circles`` and ``polygons``
     the other footprints. ``solids`` are the 3-D collision elements (for the simulator),
     ``above_band`` the names of those entirely outside the band, ``skipped`` what was not used and
-    why, ``band`` the robot's height band (z_min, z_max) and ``bounds_from`` where the bounds came from.
+    why, ``stock`` the unresolved includes of Gazebo's floor and light (``sdf.STOCK``: nothing to
+    collide with), ``band`` the robot's height band (z_min, z_max) and ``bounds_from`` where the
+    bounds came from.
     """
 
     boxes: Tuple[Box, ...] = ()
@@ -135,6 +137,7 @@ class World:
     above_band: Tuple[str, ...] = ()
     bounds_from: str = "explicit"
     model_path: Tuple[str, ...] = ()
+    stock: Tuple[str, ...] = ()
 
     @property
     def walls(self) -> Tuple[Box, ...]:
@@ -299,7 +302,8 @@ def load_world(path: str, bounds: Optional[Sequence[float]] = None, robot_top: O
         b, how = (ext[0] - m, ext[1] + m, ext[2] - m, ext[3] + m), f"obstacle extent + {m} m"
     world = World(boxes=tuple(boxes), circles=tuple(circles), polygons=tuple(polys), bounds=b, source=path,
                   band=(0.0, top), skipped=tuple(content.skipped), above_band=tuple(above),
-                  solids=tuple(content.solids), bounds_from=how, model_path=tuple(content.search))
+                  solids=tuple(content.solids), bounds_from=how, model_path=tuple(content.search),
+                  stock=tuple(content.stock))
     if content.skipped:
         msg = (f"{path}: {len(content.skipped)} element(s) not used: {_skipped_text(content.skipped)}"
                f" (model path searched for model://: {', '.join(content.search)}; add folders with GAZEBO_MODEL_PATH)")

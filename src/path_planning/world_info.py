@@ -10,6 +10,7 @@ import sys
 import time
 from typing import List, Optional
 
+from .sdf import STOCK
 from .world import WorldError, load_world
 
 
@@ -25,6 +26,9 @@ def describe(world, seconds: float) -> str:
     if world.above_band:
         lines.append(f"outside the band (in the simulator only): {len(world.above_band)}: " + ", ".join(world.above_band))
     lines.append(f"skipped: {len(world.skipped)}" + "".join(f"\n  {el}: {why}" for el, why in world.skipped))
+    if world.stock:
+        lines.append("Gazebo's stock models, nothing to collide with: " + ", ".join(
+            f"{uri} ({STOCK[uri]})" for uri in world.stock))
     lines.append("model path (model://): " + ":".join(world.model_path))
     return "\n".join(lines)
 

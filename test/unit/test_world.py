@@ -49,13 +49,23 @@ def test_state_pose_overrides_link_pose(tmp_path):
 
 
 def test_unresolved_include_is_warned_and_a_cylinder_is_a_circle(tmp_path):
-    body = ("<include><uri>model://ground_plane</uri></include><model name='m'><link name='L'>"
+    body = ("<include><uri>model://shelf</uri></include><model name='m'><link name='L'>"
             "<collision name='c'><geometry><cylinder><radius>1</radius><length>1</length></cylinder></geometry>"
             "</collision></link></model>")
     said = []
     w = load_world(_sdf(tmp_path, body), warn=said.append)
     assert w.walls == () and [(c.name, c.radius) for c in w.circles] == [("L", 1.0)]
-    assert len(said) == 1 and "model://ground_plane" in said[0]
+    assert len(said) == 1 and "model://shelf" in said[0]
+
+
+def test_gazebo_floor_and_light_unresolved_are_noted_not_warned(tmp_path):
+    body = ("<include><uri>model://ground_plane</uri></include><include><uri>model://sun/</uri></include>"
+            "<model name='m'><link name='L'><collision name='c'><geometry><box><size>1 1 1</size></box></geometry>"
+            "</collision></link></model>")
+    said = []
+    w = load_world(_sdf(tmp_path, body), warn=said.append, strict=True)
+    assert said == [] and w.skipped == () and w.stock == ("model://ground_plane", "model://sun")
+    assert len(w.walls) == 1
 
 
 @pytest.mark.parametrize("body,needle", [

@@ -138,7 +138,7 @@ def test_bounds_explicit_sidecar_and_errors(root, tmp_path):
 def test_nothing_dropped_silently(tmp_path, monkeypatch):
     monkeypatch.setenv("GAZEBO_MODEL_PATH", str(tmp_path / "nowhere"))
     p = tmp_path / "w.world"
-    p.write_text("<sdf version='1.6'><world name='w'><include><uri>model://sun</uri></include>"
+    p.write_text("<sdf version='1.6'><world name='w'><include><uri>model://shelf</uri></include>"
                  "<model name='m'><link name='L'>"
                  "<collision name='hm'><geometry><heightmap><uri>x.png</uri></heightmap></geometry></collision>"
                  "<collision name='mesh'><geometry><mesh><uri>missing.stl</uri></mesh></geometry></collision>"
@@ -148,9 +148,9 @@ def test_nothing_dropped_silently(tmp_path, monkeypatch):
     w = load_world(str(p), warn=said.append)
     assert len(said) == 1 and len(w.boxes) == 1
     msg = said[0]
-    for needle in ("model://sun", "m::L::hm", "<heightmap>", "m::L::mesh", "missing.stl", str(tmp_path / "nowhere")):
+    for needle in ("model://shelf", "m::L::hm", "<heightmap>", "m::L::mesh", "missing.stl", str(tmp_path / "nowhere")):
         assert needle in msg
-    with pytest.raises(WorldError, match="model://sun"):
+    with pytest.raises(WorldError, match="model://shelf"):
         load_world(str(p), strict=True)
 
 
@@ -167,7 +167,8 @@ def test_stock_worlds_load_with_counts(tb3, name, boxes, circles, polygons, abov
     w = tb3(name)
     assert (len(w.boxes), len(w.circles), len(w.polygons), len(w.above_band)) == (boxes, circles, polygons, above)
     skipped = " ".join(el + why for el, why in w.skipped)
-    assert "model://sun" in skipped and "model://ground_plane" in skipped
+    assert w.stock == ("model://sun", "model://ground_plane")
+    assert not [el for el, _ in w.skipped if el.startswith(("include model://sun", "include model://ground_plane"))]
     if name == "turtlebot3_house":
         for missing in ("first_2015_trash_can", "mailbox.dae", "table_marble"):   # their collision meshes
             assert missing in skipped
@@ -239,16 +240,20 @@ def test_world_info_prints_what_was_loaded(root, capsys, tmp_path):
     assert main([str(p), "--strict"]) == 2 and "model://nope" in capsys.readouterr().err
 
 
-def test_plan_cli_bounds_and_strict(root, capsys):
+def test_plan_cli_bounds_and_strict(root, capsys, tmp_path):
     from path_planning.cli import main
     shapes = os.path.join(root, "worlds", "shapes.world")
     assert main(["--world", shapes, "--obstacles", "none", "--start", "5", "0", "--goal", "7.5", "0",
                  "--algorithm", "visibility", "--json"]) == 0
     assert main(["--world", shapes, "--obstacles", "none", "--start", "5", "0", "--goal", "7.5", "0",
                  "--bounds", "0", "7", "-3", "3"]) != 0             # the goal is outside the explicit bounds
-    mundo = os.path.join(root, "worlds", "mundo.world")
-    assert main(["--world", mundo, "--strict", "--start", "3", "-2", "--goal", "-2.5", "-0.5"]) == 2
-    assert "model://sun" in capsys.readouterr().err
+    mundo = os.path.join(root, "worlds", "mundo.world")   # only Gazebo's floor and light unresolved: fine
+    assert main(["--world", mundo, "--strict", "--start", "3", "-2", "--goal", "-2.5", "-0.5"]) == 0
+    capsys.readouterr()
+    shelf = tmp_path / "shelf.world"
+    shelf.write_text(open(mundo).read().replace("model://sun", "model://shelf"))
+    assert main(["--world", str(shelf), "--strict", "--start", "3", "-2", "--goal", "-2.5", "-0.5"]) == 2
+    assert "model://shelf" in capsys.readouterr().err
 
 
 def test_tilted_elements_get_the_footprint_of_the_tilted_shape(tmp_path):
