@@ -18,6 +18,7 @@ command): the wall RTF is then bound by how fast the planners answer, which the 
 show; ``lockstep:=false`` measures the simulator running free.
 
     source env.sh && nice python3 bench/fleet_rtf.py [--robots 2 8] [--sim-seconds 60] [ARG:=VALUE ...]
+    source env.sh && nice python3 bench/fleet_rtf.py --fleet my_fleet.yaml [--sim-seconds 60]   # your fleet
 """
 from __future__ import annotations
 
@@ -39,6 +40,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(HERE), "src"))
 
 from fleet import random_queries  # noqa: E402  (bench/fleet.py)
 from launched import free_port, launched  # noqa: E402  (tools/launched.py)
+from path_planning.fleet import load_fleet  # noqa: E402
 from path_planning.world import build_world  # noqa: E402
 
 KINDS = ("sim_node", "planner_node", "robot_state_publisher", "map_server", "rosmaster", "rosout", "roslaunch")
@@ -92,7 +94,7 @@ def tree_cpu(root: int) -> dict:
     return out
 
 
-def probe(root: int, robots: int, span: float) -> None:
+def probe(root: int, robots: list, span: float) -> None:
     """Run as a node under the fleet's master: once every robot's planner has published its plan (it
     drives), sample the CPU of ``root``'s process tree at the next /clock and ``span`` sim s later;
     print one JSON line (sim and wall seconds, load average, CPU s per process)."""
@@ -113,7 +115,7 @@ def probe(root: int, robots: int, span: float) -> None:
 
     def on_clock(msg):
         t = msg.clock.to_sec()
-        if not marks and len(planned) == robots and not samples:
+        if not marks and len(planned) == len(robots) and not samples:
             marks.extend([t, t + span])
         if marks and t >= marks[0]:
             marks.pop(0)
@@ -122,8 +124,8 @@ def probe(root: int, robots: int, span: float) -> None:
                 done.set()
 
     rospy.init_node("rtf_probe", disable_signals=True)
-    for i in range(robots):
-        rospy.Subscriber(f"/robot{i}/plan", Path, on_plan, callback_args=f"robot{i}")
+    for name in robots:
+        rospy.Subscriber(f"/{name}/plan", Path, on_plan, callback_args=name)
     rospy.Subscriber("/clock", Clock, on_clock, queue_size=1)
     done.wait()
     (s0, w0, _, c0), (s1, w1, load, c1) = samples
@@ -131,15 +133,20 @@ def probe(root: int, robots: int, span: float) -> None:
     print(json.dumps({"sim": s1 - s0, "wall": w1 - w0, "load": load, "cpu": cpu}))
 
 
-def measure(n: int, span: float, seed: int, args=()) -> dict:
+def measure(n: int, span: float, seed: int, args=(), fleet: str = "") -> dict:
+    """One run of ``fleet`` (a fleet file whose robots have goals), or of ``n`` robots with random
+    goals in the thesis world (``seed``)."""
     with tempfile.TemporaryDirectory() as tmp:
         env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{free_port()}", ROS_HOME=tmp)
-        cmd = ["rosrun", "path_planning", "fleet", fleet_file(n, seed, tmp), "rtf:=0", f"results_dir:={tmp}", *args]
+        path = fleet or fleet_file(n, seed, tmp)
+        names = load_fleet(path).names
+        cmd = ["rosrun", "path_planning", "fleet", path, "rtf:=0", f"results_dir:={tmp}", *args]
         with launched(cmd, env) as launch:
-            code = f"import sys; sys.path.insert(0, {HERE!r}); import fleet_rtf; fleet_rtf.probe({launch.pid}, {n}, {span})"
+            code = (f"import sys; sys.path.insert(0, {HERE!r}); import fleet_rtf; "
+                    f"fleet_rtf.probe({launch.pid}, {list(names)!r}, {span})")
             out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, timeout=600)
         if out.returncode != 0 or not out.stdout.strip():
-            raise RuntimeError(f"N={n}: the probe failed: {out.stderr[-2000:]}")
+            raise RuntimeError(f"N={len(names)}: the probe failed: {out.stderr[-2000:]}")
         return json.loads(out.stdout.strip().splitlines()[-1])
 
 
@@ -164,9 +171,13 @@ def main(argv=None):
     ap.add_argument("--robots", type=int, nargs="+", default=[2, 8])
     ap.add_argument("--sim-seconds", type=float, default=60.0, help="sim s measured per N")
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--fleet", default="", help="measure this fleet file (its robots need goals) instead of --robots")
     ap.add_argument("args", nargs="*", metavar="ARG:=VALUE", help="launch args of the fleet (lockstep:=false)")
     a = ap.parse_args(argv)
     cores = len(os.sched_getaffinity(0))
+    if a.fleet:
+        report(len(load_fleet(a.fleet).names), measure(0, a.sim_seconds, a.seed, a.args, a.fleet), cores)
+        return
     for n in a.robots:
         report(n, measure(n, a.sim_seconds, a.seed, a.args), cores)
 
