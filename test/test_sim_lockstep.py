@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """rostest: at rtf 0 the simulator waits for a driven robot's next cmd_vel (lockstep). After one
-non-zero command and silence, /clock stands still (the lag, 0.06 s, is long spent) for the rest of
+non-zero command and silence, /clock stands still (the lag, 0.11 s, is long spent) for the rest of
 that wall second, well within the 2 s timeout; a zero command lets it run free again, and so does a
 controller that leaves. A mapper that reports on /r1/scan_mapped holds each scan until it is done
 with the previous one, and holds nothing once it is gone."""

@@ -38,8 +38,11 @@ class SimParams:
     seed: int = 0                         # seeds the sensor and odometry noise
     rtf: float = 1.0                      # real-time factor the node paces to; 0 = as fast as possible
                                           #   (in lockstep with the robots' controllers)
-    lockstep_lag: float = 0.06            # s of sim time: at rtf 0, a driven robot holds the simulation this
-                                          #   long after its last cmd_vel until the next (sim/lockstep.py); 0: off
+    lockstep_lag: float = 0.11            # s of sim time: at rtf 0, a driven robot holds the simulation this
+                                          #   long after its last cmd_vel until the next (sim/lockstep.py); 0: off.
+                                          #   Just over two 20 Hz control periods: 0.06 held it at nearly every
+                                          #   /clock, a fifth slower with two robots and a quarter with eight,
+                                          #   for the same determinism (bench/results/determinism.md)
     lockstep_timeout: float = 2.0         # s of wall time: a hold longer than this doubles that robot's lag
     mapper_timeout: float = 30.0          # s of wall time: at rtf 0 each scan waits until a mapper that reports
                                           #   on /rX/scan_mapped is done with that robot's previous one (a
