@@ -1,5 +1,5 @@
-"""Helpers shared by the simulator's rostest nodes: sim-time waits that never rospy.sleep before
-/clock (ROS_NOTES §4), latest-message caches and a cmd_vel driver."""
+"""Helpers shared by the rostest nodes: sim-time waits that never rospy.sleep before /clock
+(ROS_NOTES §4), a wall-time wait for a condition, latest-message caches and a cmd_vel driver."""
 import threading
 import time
 
@@ -8,6 +8,15 @@ from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
 
 from path_planning.ros.conversions import pose2d_of
+
+
+def wait_until(cond, timeout: float, what: str, poll: float = 0.05) -> None:
+    """Poll ``cond`` for ``timeout`` s of wall time; AssertionError naming ``what`` if it stays false."""
+    deadline = time.time() + timeout
+    while time.time() < deadline and not cond():
+        time.sleep(poll)
+    if not cond():
+        raise AssertionError(f"timed out waiting for {what}")
 
 
 def wait_for_clock(timeout=30.0):

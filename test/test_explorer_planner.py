@@ -4,7 +4,6 @@ explorer must log that /r2/move_base is gone, blacklist no goal of r2's after it
 with the goal), send r2 nothing more, and keep sending r1 new frontiers."""
 import os
 import signal
-import time
 import unittest
 import xmlrpc.client
 
@@ -12,6 +11,8 @@ import rosgraph
 import rospy
 import rostest
 from rosgraph_msgs.msg import Log
+
+from sim_test_utils import wait_until
 
 
 def pid_of(node):
@@ -21,20 +22,14 @@ def pid_of(node):
 
 
 class ExplorerPlannerTest(unittest.TestCase):
-    def wait(self, cond, timeout, what):
-        deadline = time.time() + timeout
-        while time.time() < deadline and not cond():
-            time.sleep(0.05)
-        self.assertTrue(cond(), f"timed out waiting for {what}")
-
     def test_the_explorer_goes_on_without_a_robot_whose_planner_died(self):
         logs = []
         rospy.Subscriber("/rosout", Log, lambda m: logs.append(m.msg) if m.name == "/explorer" else None)
-        self.wait(lambda: any("r2 -> frontier" in m for m in logs), 150, "a goal for r2")
+        wait_until(lambda: any("r2 -> frontier" in m for m in logs), 150, "a goal for r2")
         os.kill(pid_of("/r2/planner"), signal.SIGKILL)
-        self.wait(lambda: any("/r2/move_base is gone" in m for m in logs), 60, "the explorer seeing r2's planner gone")
+        wait_until(lambda: any("/r2/move_base is gone" in m for m in logs), 60, "the explorer seeing r2's planner gone")
         gone = next(i for i, m in enumerate(logs) if "/r2/move_base is gone" in m)
-        self.wait(lambda: sum("r1 -> frontier" in m for m in logs[gone:]) >= 2, 150, "two more goals for r1")
+        wait_until(lambda: sum("r1 -> frontier" in m for m in logs[gone:]) >= 2, 150, "two more goals for r1")
         after = logs[gone:]
         self.assertEqual([m for m in after if "r2" in m and ("blacklisted" in m or "-> frontier" in m)], [], after)
 

@@ -13,7 +13,6 @@
 import json
 import subprocess
 import sys
-import time
 import unittest
 
 import numpy as np
@@ -25,6 +24,8 @@ from rosgraph_msgs.msg import Log
 from std_msgs.msg import String
 
 from path_planning.srv import AddBox
+
+from sim_test_utils import wait_until
 
 
 class FaultsTest(unittest.TestCase):
@@ -43,23 +44,17 @@ class FaultsTest(unittest.TestCase):
     def _on_plan(self, msg, r):
         self.plan[r] = np.array([[p.pose.position.x, p.pose.position.y] for p in msg.poses]).reshape(-1, 2)
 
-    def wait(self, cond, timeout, what):
-        deadline = time.time() + timeout
-        while time.time() < deadline and not cond():
-            time.sleep(0.05)
-        self.assertTrue(cond(), f"timed out waiting for {what}")
-
     def final(self, r):
         done = [x for x in self.results[r] if x.get("final")]
         return done[-1] if done else None
 
     def driven(self, r, metres):
         start = self.truth[r].copy()
-        self.wait(lambda: np.hypot(*(self.truth[r] - start)) > metres, 120, f"{r} driving {metres} m")
+        wait_until(lambda: np.hypot(*(self.truth[r] - start)) > metres, 120, f"{r} driving {metres} m")
 
     def test_fault(self):
         scenario = rospy.get_param("~scenario")
-        self.wait(lambda: len(self.truth) == 2 and len(self.plan.get("r1", [])) > 1, 120, "both robots and r1's plan")
+        wait_until(lambda: len(self.truth) == 2 and len(self.plan.get("r1", [])) > 1, 120, "both robots and r1's plan")
         if scenario == "box":
             self.driven("r1", 0.5)
             path, here = self.plan["r1"], self.truth["r1"]
@@ -71,7 +66,7 @@ class FaultsTest(unittest.TestCase):
             rospy.wait_for_service("/sim/add_box", timeout=30)
             placed = rospy.ServiceProxy("/sim/add_box", AddBox)(*point)
             self.assertTrue(placed.success, placed.message)
-            self.wait(lambda: self.final("r1") is not None, 200, "r1's result")
+            wait_until(lambda: self.final("r1") is not None, 200, "r1's result")
             res = self.final("r1")
             self.assertTrue(res["arrived"], res)
             self.assertEqual(res["contacts"], 0, res)
@@ -80,13 +75,13 @@ class FaultsTest(unittest.TestCase):
         elif scenario == "killed_planner":
             self.driven("r1", 0.3)
             rosnode.kill_nodes(["/r1/planner"])
-            self.wait(lambda: self.final("r2") is not None, 250, "r2's result")
+            wait_until(lambda: self.final("r2") is not None, 250, "r2's result")
             res = self.final("r2")
             self.assertTrue(res["arrived"], res)
             self.assertEqual(res["contacts"], 0, res)
             self.assertTrue(any("r2: r1 went silent" in m for m in self.logs), "r2 did not log that r1 went silent")
         elif scenario == "unknown_wall":
-            self.wait(lambda: self.final("r1") is not None, 250, "r1's result")
+            wait_until(lambda: self.final("r1") is not None, 250, "r1's result")
             res = self.final("r1")
             self.assertTrue(res["arrived"], res)
             self.assertLessEqual(res["contacts"], 1, res)
@@ -96,7 +91,7 @@ class FaultsTest(unittest.TestCase):
         elif scenario == "cpu_load":
             burners = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(2)]
             try:
-                self.wait(lambda: all(self.final(r) is not None for r in ("r1", "r2")), 250, "both results")
+                wait_until(lambda: all(self.final(r) is not None for r in ("r1", "r2")), 250, "both results")
             finally:
                 for b in burners:
                     b.kill()

@@ -3,7 +3,6 @@
 and the robot stays put."""
 import json
 import math
-import time
 import unittest
 
 import rospy
@@ -12,6 +11,8 @@ from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Log
 from std_msgs.msg import String
+
+from sim_test_utils import wait_until
 
 
 class GoalTopicTest(unittest.TestCase):
@@ -27,12 +28,6 @@ class GoalTopicTest(unittest.TestCase):
     def _on_truth(self, msg):
         self.truth = (msg.pose.pose.position.x, msg.pose.pose.position.y)
 
-    def wait(self, cond, timeout, what):
-        deadline = time.time() + timeout
-        while time.time() < deadline and not cond():
-            time.sleep(0.1)
-        self.assertTrue(cond(), f"timed out waiting for {what}")
-
     def send(self, x, y):
         msg = PoseStamped()
         msg.header.frame_id = "map"
@@ -42,23 +37,23 @@ class GoalTopicTest(unittest.TestCase):
         self.pub.publish(msg)
 
     def test_goal_inside_wall_refused_then_valid_goal_driven(self):
-        self.wait(lambda: self.truth is not None and rospy.get_param("/r1/planner/robot", None), 60, "r1 up")
+        wait_until(lambda: self.truth is not None and rospy.get_param("/r1/planner/robot", None), 60, "r1 up")
         # the planner subscribes after start-up: wait until it listens
-        self.wait(lambda: self.pub.get_num_connections() > 0, 60, "the planner's goal subscriber")
+        wait_until(lambda: self.pub.get_num_connections() > 0, 60, "the planner's goal subscriber")
         start = self.truth
         self.send(0.049, 3.102)                       # the centre of Wall_47
-        self.wait(lambda: any(r.get("final") for r in self.results), 30, "the refusal")
+        wait_until(lambda: any(r.get("final") for r in self.results), 30, "the refusal")
         refusal = [r for r in self.results if r.get("final")][-1]
         self.assertEqual(refusal["status"], "GOAL_IN_COLLISION")
         self.assertIn("Wall_47", refusal["reason"])
-        self.wait(lambda: any("refused" in m.msg and "Wall_47" in m.msg for m in self.logs), 10, "the logged reason")
+        wait_until(lambda: any("refused" in m.msg and "Wall_47" in m.msg for m in self.logs), 10, "the logged reason")
         t0 = rospy.Time.now().to_sec()
-        self.wait(lambda: rospy.Time.now().to_sec() > t0 + 2.0, 30, "2 s of sim time")
+        wait_until(lambda: rospy.Time.now().to_sec() > t0 + 2.0, 30, "2 s of sim time")
         self.assertLess(math.hypot(self.truth[0] - start[0], self.truth[1] - start[1]), 0.02, "r1 moved")
 
         self.results.clear()
         self.send(start[0] + 1.2, start[1] + 0.8)
-        self.wait(lambda: any(r.get("final") for r in self.results), 150, "arrival at the new goal")
+        wait_until(lambda: any(r.get("final") for r in self.results), 150, "arrival at the new goal")
         res = [r for r in self.results if r.get("final")][-1]
         self.assertTrue(res["arrived"], res)
         self.assertLessEqual(res["goal_error"], 0.1)

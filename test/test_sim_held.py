@@ -15,6 +15,8 @@ from rosgraph_msgs.msg import Log
 from sensor_msgs.msg import LaserScan
 from std_msgs.msg import Header, String
 
+from sim_test_utils import wait_until
+
 SILENT = 3.5   # s of wall time, beyond the planners' 2 s /clock timeout
 
 
@@ -44,14 +46,8 @@ class SimHeldTest(unittest.TestCase):
             if self.answer:
                 self.pub.publish(msg.header)
 
-    def wait(self, cond, timeout, what):
-        deadline = time.time() + timeout
-        while time.time() < deadline and not cond():
-            time.sleep(0.02)
-        self.assertTrue(cond(), f"timed out waiting for {what}")
-
     def test_a_held_simulator_is_not_taken_for_dead(self):
-        self.wait(lambda: self.driving, 120, "r1 to drive")
+        wait_until(lambda: self.driving, 120, "r1 to drive")
         with self.lock:
             self.answer = False
         t0 = time.monotonic()
@@ -67,7 +63,7 @@ class SimHeldTest(unittest.TestCase):
         said = [(name, msg) for t, name, level, msg in self.logs if t0 <= t]
         self.assertFalse([s for s in said if "no /clock" in s[1]], said)
         self.assertTrue([s for s in said if s[0] == "/r1/planner" and "the simulator holds sim time" in s[1]], said)
-        self.wait(lambda: any(r.get("final") for r in self.results), 150, "r1's final result")
+        wait_until(lambda: any(r.get("final") for r in self.results), 150, "r1's final result")
         res = [r for r in self.results if r.get("final")][-1]
         self.assertTrue(res["arrived"], res)
 

@@ -10,7 +10,6 @@ import json
 import os
 import signal
 import subprocess
-import time
 import unittest
 import xmlrpc.client
 
@@ -22,6 +21,8 @@ import rostest
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Log
 from std_msgs.msg import String
+
+from sim_test_utils import wait_until
 
 SIM = ["roslaunch", "path_planning", "sim.launch", "rtf:=0", "serve_map:=false",
        "x_r1:=3.0", "y_r1:=-2.0", "x_r2:=2.0", "y_r2:=3.0"]
@@ -52,32 +53,26 @@ class SimRestartTest(unittest.TestCase):
     def _on_truth(self, msg):
         self.truth = np.array([msg.pose.pose.position.x, msg.pose.pose.position.y])
 
-    def wait(self, cond, timeout, what):
-        deadline = time.time() + timeout
-        while time.time() < deadline and not cond():
-            time.sleep(0.05)
-        self.assertTrue(cond(), f"timed out waiting for {what}")
-
     def logged(self, text, robots=("r1", "r2")):
         return all(any(m.startswith(f"{r}:") and text in m for _, m in self.logs) for r in robots)
 
     def test_planners_carry_on_after_the_simulator_restarts(self):
-        self.wait(lambda: self.truth is not None, 120, "the simulator")
+        wait_until(lambda: self.truth is not None, 120, "the simulator")
         start = self.truth.copy()
-        self.wait(lambda: np.hypot(*(self.truth - start)) > 0.5, 120, "r1 driving")
+        wait_until(lambda: np.hypot(*(self.truth - start)) > 0.5, 120, "r1 driving")
         # the simulator crashes; its launch (sim node required) then takes the rest of sim.launch down
         os.kill(pid_of("/sim"), signal.SIGKILL)
         self.sim.wait(30)
-        self.wait(lambda: self.logged("no /clock"), 20, "both planners logging that /clock stopped")
+        wait_until(lambda: self.logged("no /clock"), 20, "both planners logging that /clock stopped")
         self.sim = self.start_sim()
-        self.wait(lambda: self.logged("jumped back"), 120, "both planners seeing the restart")
-        self.wait(lambda: self.logged("simulator restarted: resuming"), 60, "both planners resuming")
+        wait_until(lambda: self.logged("jumped back"), 120, "both planners seeing the restart")
+        wait_until(lambda: self.logged("simulator restarted: resuming"), 60, "both planners resuming")
         t_jump = min(t for t, m in self.logs if "jumped back" in m)
         t_resume = max(t for t, m in self.logs if "simulator restarted: resuming" in m)
         self.assertLess(t_resume - t_jump, 5.0, "resumed more than 5 s of sim time after the restart")
         for node in ("/r1/planner", "/r2/planner"):
             self.assertTrue(rosnode.rosnode_ping(node, max_count=1), f"{node} is not running")
-        self.wait(lambda: any(r.get("final") for r in self.results), 250, "r1's final result")
+        wait_until(lambda: any(r.get("final") for r in self.results), 250, "r1's final result")
         res = [r for r in self.results if r.get("final")][-1]
         self.assertTrue(res["arrived"] or (res["status"] == "ABORTED" and res["reason"]), res)
 
