@@ -7,9 +7,12 @@ gets the cheapest frontier no other robot is heading for, sent as a MoveBase goa
 ``/<robot>/move_base`` (the explorer is an actionlib client like any other). A goal is blacklisted
 when move_base aborts it, when the robot gets no closer to it for ``~progress_timeout`` s, or once
 reached (a frontier left where a robot stood cannot be seen from there); a robot whose frontier got
-explored on the way is sent to the next one. When no frontier is left
+explored on the way is sent to the next one; a robot whose move_base server left (its planner
+died) gets no goals until it is back, and its goal goes to the others. When no frontier is left
 (on two successive maps), the robots stop, the map is saved to ``~map_file`` (map_saver format)
-and the node exits; after ``~max_time`` s it stops regardless, saying what was left.
+and the node exits; after ``~max_time`` s it stops regardless, saying what was left. No new map for
+``~map_timeout`` s of sim time (the mapper stopped or died) ends the exploration unfinished: an
+error, the robots stopped, no map saved, exit status 1; so does a map that cannot be saved.
 
 Frontier parameters (private, all optional): ``~potential_scale``, ``~gain_scale``,
 ``~min_frontier_size``, ``~clearance``, ``~goal_reach``, ``~separation``, ``~blacklist_radius``,
@@ -39,19 +42,40 @@ from path_planning.ros.fleet_peers import fleet_names
 from path_planning.ros.map_msgs import from_msg
 from path_planning.ros.faults import init_node
 
-NODE_KEYS = {"robots", "map_topic", "map_file", "planner_frequency", "progress_timeout", "max_time", "frame_id"}
+NODE_KEYS = {"robots", "map_topic", "map_file", "planner_frequency", "progress_timeout", "max_time", "frame_id",
+             "map_timeout"}
 FRONTIER_KEYS = {f.name for f in fields(FrontierParams)}
 ENDED = {GoalStatus.ABORTED: "aborted", GoalStatus.REJECTED: "rejected", GoalStatus.LOST: "lost"}
+
+
+class GoalClient(actionlib.SimpleActionClient):
+    """A SimpleActionClient whose replaced goals end quietly. Sending a robot its next frontier
+    while it drives to the last preempts the last at the server, which then reports it PREEMPTED;
+    SimpleActionClient logs every such report as an error ("Got a transition callback on a goal
+    handle that we're not tracking": nine in 45 s of exploration) although nothing went wrong."""
+
+    def _handle_transition(self, gh):
+        if gh == self.gh:
+            super()._handle_transition(gh)
+
+    def _handle_feedback(self, gh, feedback):
+        if gh == self.gh:
+            super()._handle_feedback(gh, feedback)
 
 
 @dataclass
 class Robot:
     name: str
-    client: actionlib.SimpleActionClient
+    client: GoalClient
     goal: Optional[tuple] = None
     best: float = math.inf          # closest it got to the goal, m
     last_progress: float = 0.0      # sim time of the last 0.1 m of progress
     goals: int = 0
+    gone: bool = False              # its move_base server left (its planner died): no goals for it
+
+    def server_connected(self) -> bool:
+        """Its move_base server still takes goals (the goal topic has a subscriber)."""
+        return self.client.action_client.pub_goal.get_num_connections() > 0
 
 
 def read_params():
@@ -78,12 +102,15 @@ class FrontierExplorerNode:
         self.period = 1.0 / float(raw.get("planner_frequency", 1.0))
         self.progress_timeout = float(raw.get("progress_timeout", 30.0))
         self.max_time = float(raw.get("max_time", 1800.0))
-        if not (self.period > 0 and self.progress_timeout > 0 and self.max_time > 0):
-            raise ParamError("~planner_frequency, ~progress_timeout and ~max_time must be > 0")
+        self.map_timeout = float(raw.get("map_timeout", 30.0))   # the mapper publishes every 2 s of sim time
+        if not (self.period > 0 and self.progress_timeout > 0 and self.max_time > 0 and self.map_timeout > 0):
+            raise ParamError("~planner_frequency, ~progress_timeout, ~max_time and ~map_timeout must be > 0")
         self.tf = tf2_ros.Buffer(rospy.Duration(10.0))
         self.listener = tf2_ros.TransformListener(self.tf)
         self.lock = threading.Lock()
         self.map_msg = None
+        self.map_at = None               # sim time the last map came
+        self.failed = False
         self.blacklist: List[tuple] = []
         self.empty_since = None          # stamp of the first map with no frontier left
         self.done = False
@@ -92,7 +119,7 @@ class FrontierExplorerNode:
                          buff_size=1 << 24)
         self.robots = {}
         for r in names:
-            c = actionlib.SimpleActionClient(f"/{r}/move_base", MoveBaseAction)
+            c = GoalClient(f"/{r}/move_base", MoveBaseAction)
             rospy.loginfo("explorer: waiting for /%s/move_base", r)
             deadline = time.time() + 120.0
             while not c.wait_for_server(rospy.Duration(1.0)):
@@ -105,7 +132,7 @@ class FrontierExplorerNode:
 
     def on_map(self, msg: OccupancyGridMsg) -> None:
         with self.lock:
-            self.map_msg = msg
+            self.map_msg, self.map_at = msg, rospy.get_time()
 
     def pose(self, r: str):
         try:
@@ -119,9 +146,16 @@ class FrontierExplorerNode:
         if self.done:
             return
         with self.lock:
-            msg = self.map_msg
+            msg, map_at = self.map_msg, self.map_at
         now = rospy.get_time()
         if msg is None:
+            return
+        if now - map_at > self.map_timeout:
+            rospy.logerr("explorer: no new map on ~map_topic for %.0f s of sim time (~map_timeout %.0f s): the "
+                         "mapper stopped or died; exploration ends unfinished and the map is not saved",
+                         now - map_at, self.map_timeout)
+            self.failed = True
+            self.stop()
             return
         if self.start is None:
             self.start = now
@@ -131,9 +165,10 @@ class FrontierExplorerNode:
             rospy.logwarn_throttle(10, f"explorer: no pose of {', '.join(missing)} ({self.frame} -> "
                                        f"<robot>/base_footprint): waiting")
             return
+        self._check_servers()
         fmap = FrontierMap(from_msg(msg), poses, self.params)
         retarget = self._follow_up(fmap, poses, now)
-        needing = [r for r, s in self.robots.items() if s.goal is None]
+        needing = [r for r, s in self.robots.items() if s.goal is None and not s.gone]
         kept = {r: s.goal for r, s in self.robots.items() if s.goal is not None}
         got = assign(fmap, needing, kept, self.blacklist, self.params)
         for r, f in got.items():
@@ -151,7 +186,8 @@ class FrontierExplorerNode:
             rospy.logwarn("explorer: ~max_time %.0f s reached with %d frontiers left: stopping", self.max_time, len(left))
             self.finish(fmap)
             return
-        lost = [r for r in self.robots if fmap.start_cells.get(r) is None]   # cannot tell what it reaches
+        lost = [r for r, s in self.robots.items()                             # cannot tell what it reaches
+                if not s.gone and fmap.start_cells.get(r) is None]
         busy = lost or any(s.goal is not None for s in self.robots.values())
         if busy or open_frontiers(fmap, self.blacklist, self.params):
             self.empty_since = None
@@ -159,6 +195,23 @@ class FrontierExplorerNode:
             self.empty_since = msg.header.stamp
         elif msg.header.stamp > self.empty_since:
             self.finish(fmap)
+
+    def _check_servers(self) -> None:
+        """A robot whose move_base server left gets no goals, and its goal is free for the others
+        (not blacklisted: nothing was wrong with it); it is taken back if its server returns."""
+        for r, s in self.robots.items():
+            connected = s.server_connected()
+            if s.gone == connected:
+                s.gone = not connected
+                if s.gone:
+                    rospy.logwarn("explorer: /%s/move_base is gone (its planner died or left): exploring without "
+                                  "%s%s", r, r, "" if s.goal is None else f"; its goal ({s.goal[0]:.2f}, "
+                                  f"{s.goal[1]:.2f}) is free for the others")
+                    s.goal = None
+                else:
+                    rospy.logwarn("explorer: /%s/move_base is back: %s explores again", r, r)
+        if all(s.gone for s in self.robots.values()):
+            rospy.logwarn_throttle(30, "explorer: no robot's move_base is left: waiting for one")
 
     def _follow_up(self, fmap: FrontierMap, poses, now: float) -> List[str]:
         """End, blacklist or keep each robot's goal. Returns the robots whose frontier got explored."""
@@ -208,29 +261,38 @@ class FrontierExplorerNode:
         rospy.loginfo("explorer: %s -> frontier of %.1f m at (%.2f, %.2f), %.1f m away, cost %.2f", s.name, f.size,
                       f.goal[0], f.goal[1], f.distance[s.name], f.cost(s.name, self.params))
 
-    def finish(self, fmap: FrontierMap) -> None:
+    def stop(self) -> None:
+        """No more goals: cancel the robots' (their planners stop them)."""
         self.done = True
         self.timer.shutdown()
         for s in self.robots.values():
             if s.goal is not None:
                 s.client.cancel_goal()
+
+    def finish(self, fmap: FrontierMap) -> None:
+        self.stop()
         known = int((fmap.free | (fmap.grid.data >= 65)).sum()) * fmap.res ** 2
         rospy.loginfo("explorer: exploration finished after %.0f s of sim time: %.1f m² known, %s; %d goals "
                       "blacklisted, %d frontiers without a reachable goal", rospy.get_time() - self.start, known,
                       ", ".join(f"{s.name} {s.goals} goals" for s in self.robots.values()), len(self.blacklist),
                       len(fmap.unreachable))
-        if self.map_file:
-            save_map_file(fmap.grid, self.map_file, "explorer")
+        if self.map_file and not save_map_file(fmap.grid, self.map_file, "explorer"):
+            self.failed = True   # the map the run was for is lost: exit 1
         rospy.signal_shutdown("exploration finished")
 
 
 def main(argv=None):
     init_node("explorer")
     try:
-        FrontierExplorerNode()
+        node = FrontierExplorerNode()
     except (PathPlanningError, TypeError) as exc:   # TypeError: a parameter of the wrong type
         sys.exit(report("explorer", exc, rospy.logfatal))
     except RuntimeError as exc:
         rospy.logfatal(str(exc))
         sys.exit(1)
-    rospy.spin()
+    while not rospy.is_shutdown() and not node.failed:
+        time.sleep(0.2)
+    if node.failed:   # no new map, or it could not be saved
+        time.sleep(0.5)   # the cancels go out
+        rospy.signal_shutdown("exploration failed")
+        sys.exit(1)

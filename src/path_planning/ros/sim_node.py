@@ -19,7 +19,9 @@ layers do; service ``~add_box`` (path_planning/AddBox, for tests, scripts and th
 answers with its name or why not, then publishes the point on ``/clicked_point`` for the planners. Contacts: ``~contacts``
 (diagnostic_msgs/DiagnosticArray, latched, one status per robot with its running count).
 At ``rtf`` 0 the loop runs in lockstep with the robots' controllers and with a mapper that reports on
-``/rX/scan_mapped`` (std_msgs/Header: the last scan it is done with; ``sim/lockstep.py``).
+``/rX/scan_mapped`` (std_msgs/Header: the last scan it is done with; ``sim/lockstep.py``); while a
+hold lasts over half a second of wall time, ``~holding`` (std_msgs/String) says every half second
+whom it waits for, so that nodes on /clock tell a held simulator from a dead one.
 """
 from __future__ import annotations
 
@@ -35,7 +37,7 @@ from geometry_msgs.msg import PointStamped, PoseWithCovarianceStamped, Transform
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState, LaserScan
-from std_msgs.msg import Header
+from std_msgs.msg import Header, String
 from std_srvs.srv import Empty, EmptyResponse
 from tf2_msgs.msg import TFMessage
 
@@ -49,7 +51,7 @@ except ImportError as exc:   # a checkout newer than its build
 from path_planning.ros.conversions import set_yaw, stamp_of, yaw_of
 from path_planning.ros.faults import init_node
 from path_planning.ros.topics import publisher
-from path_planning.sim.lockstep import Lockstep, MapperLockstep, hold
+from path_planning.sim.lockstep import Lockstep, MapperLockstep, MapperStart, hold
 from path_planning.sim.params import SimParams, resolve_paths, robots_to_list
 from path_planning.sim.robot import LEFT_JOINT, RIGHT_JOINT, LinkFrame, Pose2D, read_frames
 from path_planning.world import load_world
@@ -160,6 +162,8 @@ class SimNode:
         # ... and each scan for the mapper to be done with the robot's previous one
         self.mapper_lock = (MapperLockstep(sim.robot_names, 1.0 / params.lidar_rate)
                             if self.lockstep is not None and params.mapper_timeout > 0 else None)
+        self.mapper_start = (MapperStart(self.mapper_lock)
+                             if self.mapper_lock is not None and params.await_mapper else None)
         self._mapped_subs = {n: rospy.Subscriber(f"/{n}/scan_mapped", Header, self._on_scan_mapped, callback_args=n,
                                                  queue_size=10) for n in sim.robot_names} if self.mapper_lock else {}
         self._commands: Dict[str, Tuple[float, float]] = {}
@@ -168,6 +172,7 @@ class SimNode:
         self.clock_pub = publisher("/clock", Clock, None if sync else 10)
         self.tf_pub = publisher("/tf", TFMessage, None if sync else 100)
         self.contacts_pub = rospy.Publisher("~contacts", DiagnosticArray, queue_size=10, latch=True)
+        self.holding_pub = rospy.Publisher("~holding", String, queue_size=1)
         frames = read_frames(params.urdf)
         self.io = {n: _RobotIO(n, params, sim.lidar, frames) for n in sim.robot_names}
         # one TFMessage for every robot's map -> odom and odom -> base_footprint, the same with the
@@ -194,7 +199,8 @@ class SimNode:
         self._publish_contacts(None, 0.0)
         if self.mapper_lock:
             rospy.loginfo("sim: lockstep with a mapper reporting on /rX/scan_mapped: each scan waits until it is "
-                          "done with the robot's previous one (up to %g s of wall time)", params.mapper_timeout)
+                          "done with the robot's previous one (up to %g s of wall time)%s", params.mapper_timeout,
+                          "; the first wait until it listens" if self.mapper_start else "")
         rospy.loginfo("sim: %d robot(s) %s in %s (%d walls), rtf %s%s, physics %.0f Hz, odom %.0f Hz "
                       "(wheel tf %.0f Hz), lidar %.0f Hz, /clock %.0f Hz (%s publishing); map -> rX/odom is perfect localization",
                       len(sim.robot_names), robots_to_list(params.robots), sim.world.source,
@@ -325,12 +331,18 @@ class SimNode:
         hold(self.lockstep, t, self._lock, self.params.lockstep_timeout,
              connected=lambda n: self._cmd_subs[n].get_num_connections() > 0,
              stop=lambda: rospy.is_shutdown() or bool(self._requests),
-             warn=lambda s: rospy.logwarn("sim: %s", s))
+             warn=lambda s: rospy.logwarn("sim: %s", s), beat=lambda s: self._beat(t, s))
 
     def _hold_mapper(self, t: float) -> None:
         """Lockstep with the mapper: before the scans at sim time ``t`` go out, wait until it is done
         with each robot's previous one (/clock says ``t`` first, so a tf lookup waiting in sim time
         ends), then record them as sent (before they are: a fast reply is not lost)."""
+        if self.mapper_start is not None:   # the first scans: once the mapper listens
+            start, self.mapper_start = self.mapper_start, None
+            self._publish_clock(t)
+            hold(start, t, self._lock, self.params.mapper_timeout, connected=lambda n: True,
+                 stop=lambda: rospy.is_shutdown() or bool(self._requests),
+                 warn=lambda s: rospy.logwarn("sim: %s", s), beat=lambda s: self._beat(t, s))
         with self._lock:
             late = self.mapper_lock.late(t)
         if late:
@@ -338,10 +350,15 @@ class SimNode:
             hold(self.mapper_lock, t, self._lock, self.params.mapper_timeout,
                  connected=lambda n: self._mapped_subs[n].get_num_connections() > 0,
                  stop=lambda: rospy.is_shutdown() or bool(self._requests),
-                 warn=lambda s: rospy.logwarn("sim: %s", s))
+                 warn=lambda s: rospy.logwarn("sim: %s", s), beat=lambda s: self._beat(t, s))
         with self._lock:
             for n in self.sim.robot_names:
                 self.mapper_lock.published(n, t)
+
+    def _beat(self, t: float, waiting_for: str) -> None:
+        """A long hold goes on: say so on ~holding, so that nodes on /clock do not take the
+        simulator for dead (faults.TimeGuard)."""
+        self.holding_pub.publish(String(f"sim time held at t={t:.2f} s, waiting for {waiting_for}"))
 
     def _publish_clock(self, t: float):
         """Publish /clock at ``t`` unless it already says so; the stamp."""

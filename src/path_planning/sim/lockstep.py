@@ -9,11 +9,13 @@ next one arrives. A robot at rest, or whose controller went away, holds nothing.
 No controller rate is configured here: a controller slower than ``lag`` makes the wait time out
 (``timeout`` s of wall time), which doubles that robot's lag (up to ``max_lag``, then it holds nothing)
 and says so; the lag is back to ``lag`` once the robot is told to stop. ``MapperLockstep`` does the
-same for a mapper's scans (one scan period at most). ROS-free: the simulator node calls ``command``
+same for a mapper's scans (one scan period at most), and ``MapperStart`` for a mapper that is
+still starting. ROS-free: the simulator node calls ``command``
 / ``mapped`` from its callbacks (under a lock) and ``late`` / ``hold`` from its loop.
 """
 from __future__ import annotations
 
+import math
 import threading
 import time
 from dataclasses import dataclass
@@ -62,6 +64,9 @@ class Lockstep:
     def lag(self, name: str) -> float:
         return self._robots[name].lag
 
+    def waiting_for(self, name: str) -> str:
+        return f"{name}'s next cmd_vel"
+
 
 class MapperLockstep:
     """Lockstep with a mapper: at a scan tick the simulator holds until the mapper is done with
@@ -89,6 +94,8 @@ class MapperLockstep:
         """The mapper is done with ``name``'s scan stamped ``t`` (call under the wait's condition and
         notify it)."""
         done = self._done[name]
+        if done is None and t <= _EPS:   # "done with none": it listens from now on; a scan sent before may
+            self._sent[name] = None      # not have reached it, so the next is the first one awaited
         self._done[name] = t if done is None else max(done, t)
         waived = self._waived[name]
         if waived is not None and t >= waived - _EPS:
@@ -106,6 +113,13 @@ class MapperLockstep:
                 if done is not None and self._waived[n] is None and self._sent[n] is not None
                 and done < self._sent[n] - _EPS and t >= self._sent[n] + self.period - _EPS]
 
+    def waiting_for(self, name: str) -> str:
+        return f"the mapper to finish {name}'s scan at t={self._sent[name]:.2f} s"
+
+    def started(self) -> bool:
+        """The mapper has reported on some robot."""
+        return any(done is not None for done in self._done.values())
+
     def timed_out(self, name: str) -> str:
         """The wait for ``name``'s mapper timed out: run on without it until it is done with the scan
         it was due to finish; what happened."""
@@ -115,15 +129,47 @@ class MapperLockstep:
                 f"scans it misses meanwhile are not mapped")
 
 
+class MapperStart:
+    """A mapper is on its way (it may take seconds to start): the first scans wait until it reports
+    on some robot (it says "done with none" once it listens to the scans), so that none goes out
+    unheard. A timeout lets the simulation run on without it (the mapper is followed from whenever
+    it reports)."""
+
+    def __init__(self, mapper: MapperLockstep):
+        self.mapper = mapper
+        self.gave_up = False
+
+    def late(self, t: float) -> List[str]:
+        return [] if self.gave_up or self.mapper.started() else ["mapper"]
+
+    def release(self, name: str) -> None:
+        self.gave_up = True
+
+    def waiting_for(self, name: str) -> str:
+        return "the mapper to start"
+
+    def timed_out(self, name: str) -> str:
+        self.gave_up = True
+        return "no mapper started: the simulator runs on; scans it misses before it starts are not mapped"
+
+
+BEAT_EVERY = 0.5   # s of wall time between two "still holding" calls of a long hold
+
+
 def hold(who, t: float, cond: threading.Condition, timeout: float, connected: Callable[[str], bool],
-         stop: Callable[[], bool], warn: Callable[[str], None]) -> None:
+         stop: Callable[[], bool], warn: Callable[[str], None],
+         beat: Optional[Callable[[str], None]] = None) -> None:
     """Block until ``who`` (a Lockstep or MapperLockstep) has no one late at sim time ``t``: the
     awaited message came (recorded under ``cond``, which is notified), its sender left (``connected``
     false: ``release``), or ``timeout`` s of wall time passed (``timed_out``, told to ``warn``);
     ``stop`` true ends the wait. Lateness is checked under ``cond`` before every wait, so a message
     that came while the caller published /clock is not waited for (a lost wake-up: one hold in a
-    hundred took a whole 50 ms slice, and holds were most of a two-robot run's wall time)."""
-    deadline = time.monotonic() + timeout
+    hundred took a whole 50 ms slice, and holds were most of a two-robot run's wall time).
+    A hold longer than ``BEAT_EVERY`` s tells ``beat`` whom it waits for, and again every
+    ``BEAT_EVERY`` s: the nodes on /clock can tell a simulator that holds sim time from one that
+    died."""
+    start = time.monotonic()
+    deadline, next_beat = start + timeout, start + BEAT_EVERY if beat is not None else math.inf
     while not stop():
         with cond:
             late = who.late(t)
@@ -136,10 +182,14 @@ def hold(who, t: float, cond: threading.Condition, timeout: float, connected: Ca
             late = who.late(t)
             if not late:
                 return
-            left = deadline - time.monotonic()
+            wall = time.monotonic()
+            if wall >= next_beat:
+                beat(", ".join(who.waiting_for(n) for n in late))
+                next_beat = wall + BEAT_EVERY
+            left = deadline - wall
             if left <= 0:
                 for n in late:
                     warn(who.timed_out(n))
                 deadline = time.monotonic() + timeout
                 continue
-            cond.wait(min(left, 0.05))
+            cond.wait(min(left, next_beat - wall, 0.05))
