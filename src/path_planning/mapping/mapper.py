@@ -18,9 +18,8 @@ recent scans' end points are relocalized against the anchor with a wide correlat
 (:meth:`CorrelativeMatcher.relocalize`, its window widening with the distance lost: back at walls it
 knew after a long loop the drift is past a metre); an unambiguous result (its end points on surfaces
 facing their way, not on the far faces of thin walls, and constraining every direction, not along
-one wall) takes the provisional walls out of
-the map and puts the provisional scans' hits back in, the correction spread over them where the
-drift grew. Both are logged as warnings. ROS-free.
+one wall) takes the provisional walls out of the map and puts the provisional scans' hits back in,
+the correction spread over them where the drift grew. Both are logged as warnings. ROS-free.
 """
 from __future__ import annotations
 
