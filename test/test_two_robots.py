@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """rostest: both planner nodes plan and drive their robots to their goals, with no contact.
 
-Params (private): ``sim_time_limit`` (s of sim time both robots must have arrived by),
+Params (private): ``sim_time_limit`` (s of sim time from both robots' first plans by which both
+must have arrived: at rtf 0 the simulator runs free while the nodes start, so sim time at start-up
+depends on how busy the host is; a CI run on a loaded host reached 150 s before they drove),
 ``goal_tolerance`` (m), ``expect_markers`` (check every marker type on both robots' topics),
 ``wall_marker`` (the walls' marker type to expect: CUBE, CYLINDER).
 """
@@ -56,14 +58,16 @@ class TwoRobotsTest(unittest.TestCase):
         limit = rospy.get_param("~sim_time_limit", 200.0)
         tol = rospy.get_param("~goal_tolerance", 0.1)
         deadline = time.time() + 240.0          # wall-clock guard; the bound that matters is sim time
+        while time.time() < deadline and len(self.plans) < len(ROBOTS) and len(self.results) < len(ROBOTS):
+            time.sleep(0.1)
+        t0 = rospy.Time.now().to_sec()          # both planned (or both ended without a plan)
         while time.time() < deadline and len(self.results) < len(ROBOTS):
-            now = rospy.Time.now().to_sec()
-            if now > limit:
+            if rospy.Time.now().to_sec() - t0 > limit:
                 break
             time.sleep(0.2)
-        sim_t = rospy.Time.now().to_sec()
+        sim_t = rospy.Time.now().to_sec() - t0
         self.assertEqual(sorted(self.results), list(ROBOTS),
-                         f"results after {sim_t:.0f} s of sim time (limit {limit:.0f} s): {self.results}")
+                         f"results {sim_t:.0f} s of sim time after both plans (limit {limit:.0f} s): {self.results}")
         for r, res in self.results.items():
             self.assertTrue(res["success"], f"{r}: {res['status']} {res['reason']}")
             self.assertTrue(res["arrived"], f"{r} did not arrive: {res}")
