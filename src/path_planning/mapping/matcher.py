@@ -279,9 +279,11 @@ class CorrelativeMatcher:
         bx, by, bt = self._refine_points(win, guess, (bx, by, bt), direction_bin(guess[2] + bt + beam),
                                          cfg.reloc_xy_cells * win.res, cfg.reloc_yaw_step, cfg.fine_steps + 1)
         found = (guess[0] + bx, guess[1] + by, wrap_angle(guess[2] + bt))
-        on_map = self._on_map(win, found, beam)
-        faces = self._window(grid, guess, px, py, None, (math.inf, math.inf), reach, turn=True, facing=True)
-        facing_share = float(np.mean(self._on_map(faces, found, facing)[on_map])) if on_map.any() else 0.0
+        on_map = self._on_map(win, found, direction_bin(found[2] + beam))
+        facing_share = 0.0
+        if on_map.any():   # which way the surfaces face, in a window just around the end points at the pose found
+            faces = self._window(grid, found, px, py, None, (math.inf, math.inf), 0.0, facing=True)
+            facing_share = float(np.mean(self._on_map(faces, found, direction_bin(found[2] + facing))[on_map]))
         constraint = self._constraint(found[2] + facing[on_map])
         result = partial(RelocResult, guess, False, score=top, runner_up=runner, inliers=n_in / px.size,
                          facing=facing_share, constraint=constraint)
@@ -293,14 +295,14 @@ class CorrelativeMatcher:
                           f"(< {cfg.reloc_min_constraint}): one wall")
         return RelocResult(found, True, "", top, runner, n_in / px.size, facing_share, constraint)
 
-    def _on_map(self, win: "_Window", pose, direction: np.ndarray) -> np.ndarray:
-        """Which end points lie within 2σ of the map at ``pose``, each scored in its ``direction``'s
-        sector of ``win``."""
+    def _on_map(self, win: "_Window", pose, sector: np.ndarray) -> np.ndarray:
+        """Which end points lie within 2σ of the map at ``pose``, each scored in its ``sector`` of
+        ``win``."""
         _, hp, wp = win.field.shape
         u, v = win.to_field(np.array(pose[0]), np.array(pose[1]), np.array(pose[2]))
         iu = np.clip(np.rint(u).astype(np.int64), 0, wp - 1)
         iv = np.clip(np.rint(v).astype(np.int64), 0, hp - 1)
-        return win.field[direction_bin(pose[2] + direction), iv, iu] >= self._inlier_level()
+        return win.field[sector, iv, iu] >= self._inlier_level()
 
     @staticmethod
     def _constraint(normals: np.ndarray) -> float:
@@ -396,11 +398,7 @@ class CorrelativeMatcher:
 
     def _inlier_fraction(self, win: "_Window", pose) -> float:
         """Share of end points within 2σ of the map at ``pose``."""
-        _, hp, wp = win.field.shape
-        u, v = win.to_field(np.array(pose[0]), np.array(pose[1]), np.array(pose[2]))
-        iu = np.clip(np.rint(u).astype(np.int64), 0, wp - 1)
-        iv = np.clip(np.rint(v).astype(np.int64), 0, hp - 1)
-        return float(np.mean(win.field[win.sector, iv, iu] >= self._inlier_level()))
+        return float(np.mean(self._on_map(win, pose, win.sector)))
 
     @staticmethod
     def _score_bilinear(field: np.ndarray, sector: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
