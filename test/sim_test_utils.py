@@ -1,8 +1,11 @@
 """Helpers shared by the rostest nodes: sim-time waits that never rospy.sleep before /clock
-(ROS_NOTES §4), a wall-time wait for a condition, latest-message caches and a cmd_vel driver."""
+(ROS_NOTES §4), a wall-time wait for a condition, a node's process id, latest-message caches and a
+cmd_vel driver."""
 import threading
 import time
+import xmlrpc.client
 
+import rosgraph
 import rospy
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
@@ -17,6 +20,13 @@ def wait_until(cond, timeout: float, what: str, poll: float = 0.05) -> None:
         time.sleep(poll)
     if not cond():
         raise AssertionError(f"timed out waiting for {what}")
+
+
+def pid_of(node: str) -> int:
+    """The process id of a running node (its XML-RPC getPid), asked as this test node."""
+    me = rospy.get_name()
+    uri = rosgraph.Master(me).lookupNode(node)
+    return xmlrpc.client.ServerProxy(uri).getPid(me)[2]
 
 
 def wait_for_clock(timeout=30.0):

@@ -14,18 +14,12 @@ import subprocess
 import tempfile
 import time
 import unittest
-import xmlrpc.client
 
-import rosgraph
 import rospy
 import rostest
 from rosgraph_msgs.msg import Log
 
-
-def pid_of(node):
-    """The process id of a running node (its XML-RPC getPid)."""
-    uri = rosgraph.Master("/test_exploration_faults").lookupNode(node)
-    return xmlrpc.client.ServerProxy(uri).getPid("/test_exploration_faults")[2]
+from sim_test_utils import pid_of
 
 
 def explorer_exit(out: str):

@@ -5,20 +5,12 @@ with the goal), send r2 nothing more, and keep sending r1 new frontiers."""
 import os
 import signal
 import unittest
-import xmlrpc.client
 
-import rosgraph
 import rospy
 import rostest
 from rosgraph_msgs.msg import Log
 
-from sim_test_utils import wait_until
-
-
-def pid_of(node):
-    """The process id of a running node (its XML-RPC getPid)."""
-    uri = rosgraph.Master("/test_explorer_planner").lookupNode(node)
-    return xmlrpc.client.ServerProxy(uri).getPid("/test_explorer_planner")[2]
+from sim_test_utils import pid_of, wait_until
 
 
 class ExplorerPlannerTest(unittest.TestCase):

@@ -11,10 +11,8 @@ import os
 import signal
 import subprocess
 import unittest
-import xmlrpc.client
 
 import numpy as np
-import rosgraph
 import rosnode
 import rospy
 import rostest
@@ -22,16 +20,10 @@ from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Log
 from std_msgs.msg import String
 
-from sim_test_utils import wait_until
+from sim_test_utils import pid_of, wait_until
 
 SIM = ["roslaunch", "path_planning", "sim.launch", "rtf:=0", "serve_map:=false",
        "x_r1:=3.0", "y_r1:=-2.0", "x_r2:=2.0", "y_r2:=3.0"]
-
-
-def pid_of(node):
-    """The process id of a running node (its XML-RPC getPid)."""
-    uri = rosgraph.Master("/test_sim_restart").lookupNode(node)
-    return xmlrpc.client.ServerProxy(uri).getPid("/test_sim_restart")[2]
 
 
 class SimRestartTest(unittest.TestCase):
