@@ -110,7 +110,13 @@ class MapperNode:
         scans then, and none is lost or skipped by a mapper that was still starting (wall time: sim
         time may stand still)."""
         subs = self.scan_subs + [self.listener.tf_sub, self.listener.tf_static_sub]
+        warn_at = time.monotonic() + 10.0
         while not rospy.is_shutdown() and not all(sub.get_num_connections() > 0 for sub in subs):
+            if warn_at is not None and time.monotonic() > warn_at:
+                rospy.logwarn("mapper: after 10 s (wall) nothing publishes %s yet: no scans to map (is the simulator "
+                              "or the robots' driver running, with these robot names?)",
+                              ", ".join(sub.name for sub in subs if sub.get_num_connections() == 0))
+                warn_at = None
             time.sleep(0.05)
         deadline = time.monotonic() + 2.0   # the simulator's subscriptions to ours, connecting meanwhile
         while (not rospy.is_shutdown() and time.monotonic() < deadline

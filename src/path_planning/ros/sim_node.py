@@ -328,10 +328,7 @@ class SimNode:
         if not late:
             return
         self._publish_clock(t)
-        hold(self.lockstep, t, self._lock, self.params.lockstep_timeout,
-             connected=lambda n: self._cmd_subs[n].get_num_connections() > 0,
-             stop=lambda: rospy.is_shutdown() or bool(self._requests),
-             warn=lambda s: rospy.logwarn("sim: %s", s), beat=lambda s: self._beat(t, s))
+        self._wait(self.lockstep, t, self.params.lockstep_timeout, lambda n: self._cmd_subs[n].get_num_connections() > 0)
 
     def _hold_mapper(self, t: float) -> None:
         """Lockstep with the mapper: before the scans at sim time ``t`` go out, wait until it is done
@@ -340,20 +337,22 @@ class SimNode:
         if self.mapper_start is not None:   # the first scans: once the mapper listens
             start, self.mapper_start = self.mapper_start, None
             self._publish_clock(t)
-            hold(start, t, self._lock, self.params.mapper_timeout, connected=lambda n: True,
-                 stop=lambda: rospy.is_shutdown() or bool(self._requests),
-                 warn=lambda s: rospy.logwarn("sim: %s", s), beat=lambda s: self._beat(t, s))
+            self._wait(start, t, self.params.mapper_timeout, lambda n: True)
         with self._lock:
             late = self.mapper_lock.late(t)
         if late:
             self._publish_clock(t)
-            hold(self.mapper_lock, t, self._lock, self.params.mapper_timeout,
-                 connected=lambda n: self._mapped_subs[n].get_num_connections() > 0,
-                 stop=lambda: rospy.is_shutdown() or bool(self._requests),
-                 warn=lambda s: rospy.logwarn("sim: %s", s), beat=lambda s: self._beat(t, s))
+            self._wait(self.mapper_lock, t, self.params.mapper_timeout,
+                       lambda n: self._mapped_subs[n].get_num_connections() > 0)
         with self._lock:
             for n in self.sim.robot_names:
                 self.mapper_lock.published(n, t)
+
+    def _wait(self, who, t: float, timeout: float, connected) -> None:
+        """``lockstep.hold`` for ``who`` at sim time ``t``: interrupted by a request or shutdown,
+        timeouts warned, a long hold told on ~holding."""
+        hold(who, t, self._lock, timeout, connected, stop=lambda: rospy.is_shutdown() or bool(self._requests),
+             warn=lambda s: rospy.logwarn("sim: %s", s), beat=lambda s: self._beat(t, s))
 
     def _beat(self, t: float, waiting_for: str) -> None:
         """A long hold goes on: say so on ~holding, so that nodes on /clock do not take the
