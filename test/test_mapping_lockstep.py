@@ -36,7 +36,11 @@ class MappingLockstepTest(unittest.TestCase):
         counts = json.loads(rospy.wait_for_message("/mapper/scans", String, timeout=30).data)
         for r in robots:
             mapped = set(done[r])
-            seen = [t for t in sent[r] if t <= max(mapped)]
+            # from the first report this test heard: its two subscriptions connect at different times
+            # (a clean-clone CI run heard the 0.2 s scan but not its report); the mapper's own counts
+            # below cover the start
+            heard = min(t for t in mapped if t > 0)
+            seen = [t for t in sent[r] if heard <= t <= max(mapped)]
             self.assertGreater(len(seen), 0.9 * 5.0 * rospy.get_param("~sim_time"), f"{r}: scans seen")
             self.assertEqual([t * 1e-9 for t in seen if t not in mapped], [], f"{r}: scans the mapper never finished")
             self.assertLessEqual(counts[r]["first"], 1.0 / 5.0 + 1e-6, f"{r}: the mapper's first scan")  # the sim's first
