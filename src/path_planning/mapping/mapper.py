@@ -53,7 +53,7 @@ class MapperConfig:
     reloc_every: int = 2             # ... every this many scans
     reloc_growth: float = 0.05       # m of search window per m lost, beyond the matcher's reloc_xy ...
     reloc_max_xy: float = 2.0        # ... up to this half width (odometry drifts with the distance)
-    max_provisional_scans: int = 1500  # a robot lost this long keeps its scans as they are
+    max_provisional_scans: int = 5000  # a robot lost this long (17 min of 5 Hz scans) keeps its scans as they are
     grid: GridSpec = GridSpec()
     model: SensorModel = SensorModel()
     matcher: MatcherConfig = MatcherConfig()
