@@ -175,3 +175,20 @@ def test_a_mapper_on_its_way_holds_the_first_scans_until_it_listens_then_each_sc
     gone = MapperStart(MapperLockstep(["r1"], period=0.2))
     took, warned = _waiter(gone, 0.2, cond, timeout=0.1)
     assert len(warned) == 1 and "no mapper started" in warned[0] and gone.late(0.4) == []
+
+
+def test_the_first_scans_wait_until_the_mapper_listens_to_every_robot_it_maps():
+    """A mapper that said "done with none" on r1 only, or whose r2 subscription the simulator's
+    publisher has not added yet, would miss r2's first scans (a bench run under load lost r2's first
+    two and then held 30 s for one of them): the start waits for every robot the node calls ready."""
+    ml = MapperLockstep(["r1", "r2"], period=0.2)
+    listening = {"r1": True, "r2": False}
+    start = MapperStart(ml, ["r1", "r2"], lambda n: listening[n])
+    assert start.late(0.2) == ["mapper"]
+    ml.mapped("r1", 0.0)
+    assert start.late(0.2) == ["r2"] and start.waiting_for("r2") == "the mapper to listen to r2's scans"
+    listening["r2"] = True
+    assert start.late(0.2) == []
+    listening["r2"] = False
+    _, warned = _waiter(start, 0.2, threading.Condition(), timeout=0.1)
+    assert len(warned) == 1 and "does not listen to r2's scans" in warned[0] and start.late(0.2) == []

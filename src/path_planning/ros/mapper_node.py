@@ -227,7 +227,11 @@ class MapperNode:
             set_yaw(tf.transform.rotation, yaw)
             out.append(tf)
         if out:
-            self.broadcaster.sendTransform(out)
+            try:
+                self.broadcaster.sendTransform(out)
+            except rospy.ROSException:
+                if not rospy.is_shutdown():   # the timer fired as the node shut down: nothing to send
+                    raise
 
 
 def main(argv=None):

@@ -162,8 +162,9 @@ class SimNode:
         # ... and each scan for the mapper to be done with the robot's previous one
         self.mapper_lock = (MapperLockstep(sim.robot_names, 1.0 / params.lidar_rate)
                             if self.lockstep is not None and params.mapper_timeout > 0 else None)
-        self.mapper_start = (MapperStart(self.mapper_lock)
+        self.mapper_start = (MapperStart(self.mapper_lock, sim.robot_names, self._mapper_listens)
                              if self.mapper_lock is not None and params.await_mapper else None)
+        self._mapper_ids: Dict[str, str] = {}   # per robot: the node that reports on its scans
         self._mapped_subs = {n: rospy.Subscriber(f"/{n}/scan_mapped", Header, self._on_scan_mapped, callback_args=n,
                                                  queue_size=10) for n in sim.robot_names} if self.mapper_lock else {}
         self._commands: Dict[str, Tuple[float, float]] = {}
@@ -219,6 +220,7 @@ class SimNode:
                 self._lock.notify()
 
     def _on_scan_mapped(self, msg: Header, name: str) -> None:
+        self._mapper_ids.setdefault(name, msg._connection_header.get("callerid", ""))
         with self._lock:
             self.mapper_lock.mapped(name, msg.stamp.to_sec())
             self._lock.notify()
@@ -319,6 +321,19 @@ class SimNode:
                     time.sleep(ahead)
                 elif ahead < -0.2:  # cannot keep up: run as fast as possible, do not burst later
                     wall0, sim0 = time.perf_counter(), state.time
+
+    def _mapper_listens(self, name: str) -> bool:
+        """Whether ``name``'s first scan and its transform would reach the mapper: no node reports on
+        its scans (none maps it), or the one that does is among the connections of the scan's and
+        /tf's publishers (rospy adds a subscriber there only after the handshake, a moment after the
+        subscriber counts the connection: a mapper starting under load missed a robot's first two
+        scans, or the first scan's transform)."""
+        if self._mapped_subs[name].get_num_connections() == 0:
+            return True
+        mapper = self._mapper_ids.get(name)
+        return mapper is not None and all(
+            any(getattr(c, "endpoint_id", None) == mapper for c in list(pub.impl.connections))
+            for pub in (self.io[name].scan_pub, self.tf_pub))
 
     def _hold(self, t: float) -> None:
         """Lockstep: wait until no driven robot's command is overdue at sim time ``t`` (the clock has

@@ -131,26 +131,38 @@ class MapperLockstep:
 
 class MapperStart:
     """A mapper is on its way (it may take seconds to start): the first scans wait until it reports
-    on some robot (it says "done with none" once it listens to the scans), so that none goes out
-    unheard. A timeout lets the simulation run on without it (the mapper is followed from whenever
-    it reports)."""
+    on some robot (it says "done with none" once it listens to the scans), then until every robot
+    is ``ready`` (the node's test: the mapper does not map it, or it has reported on it and that
+    robot's scans reach it), so that none goes out unheard: a mapper reporting on r1 may not yet
+    have said so on r2, and a ROS publisher sends to a new subscriber only a moment after that
+    subscriber counts the connection. A timeout lets the simulation run on without it (the mapper
+    is followed from whenever it reports)."""
 
-    def __init__(self, mapper: MapperLockstep):
+    def __init__(self, mapper: MapperLockstep, names=(), ready: Callable[[str], bool] = lambda name: True):
         self.mapper = mapper
+        self.names = list(names)
+        self.ready = ready
         self.gave_up = False
 
     def late(self, t: float) -> List[str]:
-        return [] if self.gave_up or self.mapper.started() else ["mapper"]
+        if self.gave_up:
+            return []
+        if not self.mapper.started():
+            return ["mapper"]
+        return [n for n in self.names if not self.ready(n)]
 
     def release(self, name: str) -> None:
         self.gave_up = True
 
     def waiting_for(self, name: str) -> str:
-        return "the mapper to start"
+        return "the mapper to start" if name == "mapper" else f"the mapper to listen to {name}'s scans"
 
     def timed_out(self, name: str) -> str:
         self.gave_up = True
-        return "no mapper started: the simulator runs on; scans it misses before it starts are not mapped"
+        if name == "mapper":
+            return "no mapper started: the simulator runs on; scans it misses before it starts are not mapped"
+        return (f"the mapper does not listen to {name}'s scans yet: the simulator runs on; {name}'s scans it "
+                f"misses are not mapped")
 
 
 BEAT_EVERY = 0.5   # s of wall time between two "still holding" calls of a long hold
