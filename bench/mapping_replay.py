@@ -5,7 +5,7 @@ into a fresh :class:`MultiRobotMapper`; prints F1 against the true walls, the ex
 pose and heading errors against the recorded ground truth. The same scans give the same map, so a
 mapper change is measured on the failing trajectory in seconds, not by a new closed-loop run.
 
-    python3 bench/mapping_replay.py BAG [--world mundo] [--png out.png] [--no-correct]
+    python3 bench/mapping_replay.py BAG [--world mundo] [--png out.png] [--no-correct] [--trace 10]
 
 Needs ``source env.sh`` (rosbag). The trajectory is the recorded one: a closed-loop run with the
 changed mapper may drive elsewhere, so confirm with ``bench/exploration.py``.
@@ -110,6 +110,9 @@ def main():
     p.add_argument("--no-correct", action="store_true", help="insert every scan at its odometry pose")
     p.add_argument("--missing-ray-length", type=float, default=3.5, help="m, as mapping.launch's frontier exploration")
     p.add_argument("--png", default="", help="write PREFIX_<bag name>.png")
+    p.add_argument("--trace", type=float, default=0.0, metavar="S",
+                   help="print what happened where: the mapper's warnings, each relocalization's true error "
+                        "before and after, and every S s per robot its error, state and last match")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="a MapperConfig field (matcher.KEY: a MatcherConfig one), e.g. --set relocalize=false")
     a = p.parse_args()
@@ -121,7 +124,7 @@ def main():
           f"{'|yaw| max':>9} {'ms/scan':>8}")
     for path in a.bags:
         scans = read_bag(path)
-        run = replay(scans, cfg, offset)
+        run = replay(scans, cfg, offset, trace=print if a.trace > 0 else None, trace_every=a.trace or 10.0)
         grid = run.mapper.grid.to_grid()
         robots = sorted(run.mapper.robots)
         ref = reachable_free(world, grid, {r: spawns[r] for r in robots}, region)

@@ -11,6 +11,7 @@ from path_planning.mapping.grid import LogOddsGrid
 from path_planning.mapping.mapper import MapperConfig, MultiRobotMapper
 from path_planning.mapping.matcher import CorrelativeMatcher, MatcherConfig
 from path_planning.mapping.metrics import map_quality
+from path_planning.mapping.offline import RecordedScan, replay
 from path_planning.world import Box, World
 from test_mapping import ANGLES, R_MAX, R_MIN, SMALL, _room_map, room_world, scan
 
@@ -112,23 +113,32 @@ def test_relocalization_refuses_the_far_face_of_a_thin_wall():
     assert not guarded and guarded.facing == 0.0 and "facing their way" in guarded.reason, guarded
 
 
-def _blind_drive(relocalize: bool):
+def _blind_scans():
     """Drive through the room; for 1.2 m the laser sees nothing (an open border) while the odometry's
-    heading drifts by 0.3 rad about where the blindness began; then the walls come back."""
+    heading drifts by 0.3 rad about where the blindness began; then the walls come back. The scans
+    as recorded, 5 per second."""
     world = room_world()
-    warnings = []
-    mapper = MultiRobotMapper(MapperConfig(grid=SMALL, relocalize=relocalize), warn=warnings.append)
-    mapper.add_robot("a")
     path = [(-2.6 + 0.06 * k, -1.2 + 0.01 * k, 0.1 * math.sin(0.2 * k)) for k in range(80)]
     blind = range(25, 45)
     px, py = path[blind.start][:2]
+    scans = []
     for k, true in enumerate(path):
         e = 0.3 * min(max(k - blind.start, 0), len(blind)) / len(blind)
         c, s = math.cos(e), math.sin(e)   # odometry = the true path turned by e about (px, py)
         drift = (px - c * px + s * py, py - s * px - c * py, e)
         ranges = np.full(360, np.inf) if k in blind else scan(world, true)
-        mapper.add_scan("a", compose(drift, true), ranges, ANGLES, R_MIN, R_MAX)
-    return map_quality(mapper.grid.to_grid(), world), mapper, warnings, path[-1]
+        scans.append(RecordedScan("a", 0.2 * k, compose(drift, true), ranges, ANGLES, R_MIN, R_MAX, true))
+    return world, scans
+
+
+def _blind_drive(relocalize: bool):
+    world, scans = _blind_scans()
+    warnings = []
+    mapper = MultiRobotMapper(MapperConfig(grid=SMALL, relocalize=relocalize), warn=warnings.append)
+    mapper.add_robot("a")
+    for s in scans:
+        mapper.add_scan("a", s.odom_pose, s.ranges, s.angles, s.range_min, s.range_max)
+    return map_quality(mapper.grid.to_grid(), world), mapper, warnings, scans[-1].truth
 
 
 def test_blind_drift_maps_no_walls_where_the_robot_merely_believed_it_was():
@@ -141,6 +151,26 @@ def test_blind_drift_maps_no_walls_where_the_robot_merely_believed_it_was():
     assert not quiet
     assert any("provisional until it relocalizes" in w for w in warnings), warnings
     assert any("relocalized after" in w and "corrected by" in w for w in warnings), warnings
+
+
+def test_a_traced_replay_tells_where_the_robot_got_lost_and_how_far_off_it_was():
+    """bench/mapping_replay.py --trace: the same scans give the same map and poses as the mapper fed
+    directly, and the trace has the mapper's warnings, the error every few seconds and each
+    relocalization's true error before and after, stamped with the run's time."""
+    _, direct, _, _ = _blind_drive(relocalize=True)
+    _, scans = _blind_scans()
+    lines = []
+    run = replay(scans, MapperConfig(grid=SMALL), trace=lines.append, trace_every=4.0)
+    assert run.mapper.robots["a"].pose == direct.robots["a"].pose
+    assert np.array_equal(run.mapper.grid.logodds, direct.grid.logodds)
+    assert len(run.pose_errors["a"]) == len(scans)
+    every = [line for line in lines if " a error " in line]
+    assert [float(line.split()[0]) for line in every] == [0.0, 4.0, 8.0, 12.0]
+    assert any(" lost, " in line for line in every) and any(" ok  , " in line for line in every)
+    assert any("provisional until it relocalizes" in line for line in lines), lines
+    reloc = next(line for line in lines if " a relocalized: true error " in line)   # the one after the blind stretch
+    before, after = (float(v) for v in reloc.split("true error ")[1].split(" m")[0].split(" -> "))
+    assert before > 0.3 and after < 0.06, reloc
 
 
 def test_mapper_parameters_are_checked():

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from typing import Dict, Mapping, Optional, Sequence, Tuple
+from typing import Callable, Dict, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -115,24 +115,52 @@ class RecordedScan:
 
 
 def replay(scans: Sequence[RecordedScan], mapper_config: MapperConfig = MapperConfig(),
-           scan_offset: Sequence[float] = (0.0, 0.0, 0.0)) -> MappingRun:
+           scan_offset: Sequence[float] = (0.0, 0.0, 0.0), trace: Optional[Callable[[str], None]] = None,
+           trace_every: float = 10.0) -> MappingRun:
     """Feed recorded scans (in stamp order) through a fresh mapper, as the mapper node does: the same
-    scans give the same map, so a matcher change is measured on one trajectory, without ROS."""
+    scans give the same map, so a matcher change is measured on one trajectory, without ROS.
+
+    With ``trace``, what went wrong where, in lines stamped with the run's time: the mapper's warnings
+    (lost, relocalized), each relocalization's true error before and after it, and every
+    ``trace_every`` s per robot its error against the truth, whether it is lost, the untrusted
+    distance and its last match."""
     start = time.perf_counter()
-    mapper = MultiRobotMapper(mapper_config)
+    t0_run = min((s.stamp for s in scans), default=0.0)
+    now = [0.0]
+    warn = None if trace is None else (lambda msg: trace(f"{now[0]:7.1f} {msg}"))
+    mapper = MultiRobotMapper(mapper_config, warn=warn)
     errors: Dict[str, list] = {}
     heading: Dict[str, list] = {}
+    next_line: Dict[str, float] = {}
     insert_time = 0.0
     for s in sorted(scans, key=lambda s: s.stamp):
+        now[0] = s.stamp - t0_run
         if s.robot not in mapper.robots:
             mapper.add_robot(s.robot, scan_offset=scan_offset)
-            errors[s.robot], heading[s.robot] = [], []
+            errors[s.robot], heading[s.robot], next_line[s.robot] = [], [], 0.0
+        track = mapper.robots[s.robot]
+        relocalizations, guess = track.relocalizations, mapper.predict(s.robot, s.odom_pose)
         t0 = time.perf_counter()
         est = mapper.add_scan(s.robot, s.odom_pose, s.ranges, s.angles, s.range_min, s.range_max)
         insert_time += time.perf_counter() - t0
-        if s.truth is not None:
-            errors[s.robot].append(float(np.hypot(est[0] - s.truth[0], est[1] - s.truth[1])))
-            heading[s.robot].append(wrap_angle(est[2] - s.truth[2]))
+        if s.truth is None:
+            continue
+        err, yaw = float(np.hypot(est[0] - s.truth[0], est[1] - s.truth[1])), wrap_angle(est[2] - s.truth[2])
+        errors[s.robot].append(err)
+        heading[s.robot].append(yaw)
+        if trace is None:
+            continue
+        if track.relocalizations > relocalizations:
+            before = float(np.hypot(guess[0] - s.truth[0], guess[1] - s.truth[1]))
+            trace(f"{now[0]:7.1f} {s.robot} relocalized: true error {before:.3f} -> {err:.3f} m, heading "
+                  f"{np.degrees(wrap_angle(guess[2] - s.truth[2])):+.1f} -> {np.degrees(yaw):+.1f} deg")
+        if now[0] >= next_line[s.robot]:
+            next_line[s.robot] += trace_every
+            m = track.last_match
+            points, inliers = (m.points, m.inliers) if m is not None else (0, 0.0)
+            trace(f"{now[0]:7.1f} {s.robot} error {err:.3f} m {np.degrees(yaw):+5.1f} deg, "
+                  f"{'lost' if track.lost else 'ok  '}, untrusted {track.untrusted:4.1f} m, last match "
+                  f"{points:3d} end points {100 * inliers:3.0f} % on the map, at ({s.truth[0]:+.1f}, {s.truth[1]:+.1f})")
     sim_time = (scans[-1].stamp - scans[0].stamp) if scans else 0.0
     return MappingRun(mapper=mapper, sim_time=sim_time, wall_time=time.perf_counter() - start, scans=len(scans),
                       contacts=0, finished=True, stopped_growing=False, pose_errors=errors, heading_errors=heading,
