@@ -37,12 +37,12 @@
   <arg name="frontiers" value="$(eval explore == 'frontiers')"/>
 
   <param name="/use_sim_time" value="true"/>
-  <!-- at rtf 0 the simulator's first scans wait until the mapper listens (it may take seconds to start) -->
-  <param name="sim/await_mapper" value="true"/>
   <arg name="map_tf" value="$(eval not publish_tf)"/>
   <arg name="planners" value="$(eval 'none' if not frontiers else robots.strip('[]').replace(',', ' '))"/>
+  <!-- await_mapper: at rtf 0 the simulator's first scans wait until the mapper listens (it may take
+       seconds to start) -->
   <node pkg="path_planning" type="fleet" name="fleet" output="screen" required="true"
-        args="$(arg fleet) --launch $(find path_planning)/launch/mapping.launch world:='$(arg world)' rtf:=$(arg rtf) seed_sim:=$(arg seed) odom_noise:=$(arg odom_noise) serve_map:=false map_tf:=$(arg map_tf) planners:='$(arg planners)' goals:=false algorithm:=$(arg algorithm) obstacles:=none map_source:=map allow_unknown:=true run_id:=mapping $(arg args)"/>
+        args="$(arg fleet) --launch $(find path_planning)/launch/mapping.launch world:='$(arg world)' rtf:=$(arg rtf) seed_sim:=$(arg seed) odom_noise:=$(arg odom_noise) await_mapper:=true serve_map:=false map_tf:=$(arg map_tf) planners:='$(arg planners)' goals:=false algorithm:=$(arg algorithm) obstacles:=none map_source:=map allow_unknown:=true run_id:=mapping $(arg args)"/>
 
   <node pkg="path_planning" type="mapper" name="mapper" output="screen">
     <rosparam if="$(eval robots != '')" param="robots" subst_value="true">$(arg robots)</rosparam>

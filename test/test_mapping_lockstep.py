@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """rostest: at rtf 0 the mapper maps every scan. The simulator's first scans wait until the mapper
-listens (mapping.launch sets ``/sim/await_mapper``; a cold start, a fresh clone compiling its modules,
-kept the mapper from its first scan for 22 s), then each scan waits until the mapper is done with
+listens (mapping.launch passes ``await_mapper:=true`` to the fleet launch; a cold start, a fresh
+clone compiling its modules, kept the mapper from its first scan for 22 s), then each scan waits until the mapper is done with
 the robot's previous one. For ``~sim_time`` s of exploration every scan stamp the test sees on
 /ROBOT/scan comes back on /ROBOT/scan_mapped, and the mapper's own counts (``/mapper/scans``) of
 missed and skipped scans stay 0 from the simulator's first scan (0.2 s: 5 Hz), the mapper's first, on. With the simulator not waiting for the

@@ -182,6 +182,8 @@ def launch_args(fleet: Fleet) -> List[Tuple[str, str, str]]:
          ("seed_sim", "0", "seed of the simulator's lidar and odometry noise"),
          ("odom_noise", "0.0", "std of the relative error of each wheel increment"),
          ("lidar_noise", "0.0", "std of the noise on each laser range, m"),
+         ("await_mapper", "", "true: at rtf 0 the simulator's first scans wait until a mapper listens to every "
+                              "robot it maps (mapping.launch); empty: the simulator's default (they do not)"),
          ("goals", "true", "false: every robot waits for a goal (rviz, move_base, an explorer), whatever the file says"),
          ("bounds", "", "planning bounds 'x_min x_max y_min y_max', m; empty: the world's"),
          ("algorithm", "", "every robot's algorithm; empty: the fleet file's"),
@@ -232,6 +234,7 @@ def launch_xml(fleet: Fleet, rviz_config: str = "") -> str:
           '      <param name="seed" value="$(arg seed_sim)"/>',
           '      <param name="odom_noise" value="$(arg odom_noise)"/>',
           '      <param name="lidar_noise" value="$(arg lidar_noise)"/>',
+          '''      <param if="$(eval arg('await_mapper') != '')" name="await_mapper" value="$(arg await_mapper)"/>''',
           '      <param name="publish_map_tf" value="$(arg map_tf)"/>',
           '      <rosparam subst_value="true">',
           '        robots:']
