@@ -153,7 +153,7 @@ def test_a_long_hold_says_whom_it_waits_for_every_half_second_and_a_short_one_sa
 def test_a_mapper_on_its_way_holds_the_first_scans_until_it_listens_then_each_scan_from_the_next():
     cond = threading.Condition()
     ml = MapperLockstep(["r1", "r2"], period=0.2)
-    start = MapperStart(ml)
+    start = MapperStart(ml, ["r1", "r2"], lambda n: True)
     assert start.late(0.2) == ["mapper"] and start.waiting_for("mapper") == "the mapper to start"
 
     def later():
@@ -172,7 +172,7 @@ def test_a_mapper_on_its_way_holds_the_first_scans_until_it_listens_then_each_sc
     assert ml.late(0.6) == []
     ml.published("r1", 0.6)
     assert ml.late(0.8) == ["r1"]
-    gone = MapperStart(MapperLockstep(["r1"], period=0.2))
+    gone = MapperStart(MapperLockstep(["r1"], period=0.2), ["r1"], lambda n: True)
     took, warned = _waiter(gone, 0.2, cond, timeout=0.1)
     assert len(warned) == 1 and "no mapper started" in warned[0] and gone.late(0.4) == []
 

@@ -138,7 +138,7 @@ class MapperStart:
     subscriber counts the connection. A timeout lets the simulation run on without it (the mapper
     is followed from whenever it reports)."""
 
-    def __init__(self, mapper: MapperLockstep, names=(), ready: Callable[[str], bool] = lambda name: True):
+    def __init__(self, mapper: MapperLockstep, names, ready: Callable[[str], bool]):
         self.mapper = mapper
         self.names = list(names)
         self.ready = ready
