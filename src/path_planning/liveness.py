@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from typing import Dict, List, Optional, Tuple
 
-DEFAULT_TIMEOUT = 2.0        # s of sim time; peers announce every 0.2 s of sim time
+DEFAULT_TIMEOUT = 2.0        # s of sim time; peers announce every 0.5 s of sim time (fleet_peers.HEARTBEAT)
 DEFAULT_WALL_TIMEOUT = 1.0   # s of wall time
 
 

@@ -1,8 +1,11 @@
 """What a planner node knows of the rest of the fleet, over topics only (robots may run on other hosts).
 
 Every robot's planner publishes ``/rX/planner/reserved`` (nav_msgs/Path: its remaining path, or its
-position when parked) and ``/rX/planner/status`` (std_msgs/String, latched JSON: ``priority``,
-``parked``, ``returning``, ``waiting_for``, ``starving``); the poses come from tf. The fleet's robots are the
+position when parked) when it changes and every ``HEARTBEAT`` s of sim time, and ``/rX/planner/status``
+(std_msgs/String, latched JSON: ``priority``, ``parked``, ``returning``, ``waiting_for``,
+``starving``); the poses come from tf, and a peer's announced path is cut at where tf says the peer
+is now (the stretch it has driven since is not reserved). Announcing at every tick instead, eight
+robots sent each other 280 paths per second of sim time, more than their /tf and /clock together. The fleet's robots are the
 node's ``~robots`` or, when not given, the ``/fleet/robots`` parameter that the fleet launch sets, so
 a planner started by a second roslaunch on another host finds its peers through the master. A peer
 that stops announcing its path (:mod:`path_planning.liveness`) is parked where it stands, and logged.
@@ -18,11 +21,12 @@ import rospy
 from nav_msgs.msg import Path
 from std_msgs.msg import String
 
-from path_planning.coordination import Peer, bounding_box
+from path_planning.coordination import Peer, bounding_box, remaining_path
 from path_planning.errors import ParamError
 from path_planning.liveness import Liveness
 from path_planning.ros.conversions import path_points
 
+HEARTBEAT = 0.5   # s of sim time between announcements of an unchanged path: four per liveness timeout
 
 def fleet_robots(robot: str) -> List[str]:
     """The fleet's robot names in priority order: ``~robots``, else ``/fleet/robots``, else only this one."""
@@ -99,6 +103,8 @@ class FleetPeers:
             rem, box = self.paths.get(other, (None, None))
             if rem is None or not len(rem):
                 rem, box = pose[:2].reshape(1, 2), None
+            elif len(rem) > 1:
+                rem = remaining_path(rem, pose)   # the box of the whole announced path still bounds it
             st = self.status.get(other, {})
             silent = self.liveness.silent(other, now, wall)
             if silent:

@@ -9,7 +9,7 @@ Topics (relative to the robot namespace): the ``move_base`` action and ``move_ba
 service (:mod:`path_planning.ros.move_base_server`); sub ``move_base_simple/goal`` (rviz 2D Nav Goal),
 ``/rY/planner/reserved`` of every peer; pub ``planner/markers`` (MarkerArray), ``plan``
 (nav_msgs/Path, latched), ``planner/reserved`` (nav_msgs/Path: the remaining path, or the parked
-position), ``planner/result`` (std_msgs/String holding JSON, latched), ``cmd_vel``.
+position; when it changes and every ``fleet_peers.HEARTBEAT`` s), ``planner/result`` (std_msgs/String holding JSON, latched), ``cmd_vel``.
 """
 from __future__ import annotations
 
@@ -45,7 +45,7 @@ from path_planning.planners.result import PlanResult
 from path_planning.ros import markers as mk
 from path_planning.ros.conversions import path_msg, pose2d_of
 from path_planning.ros.faults import TimeGuard, init_node, revive_timer
-from path_planning.ros.fleet_peers import FleetPeers, fleet_robots
+from path_planning.ros.fleet_peers import HEARTBEAT, FleetPeers, fleet_robots
 from path_planning.ros.map_source import MapSource
 from path_planning.ros.move_base_server import MoveBaseServer
 from path_planning.ros.sim_rate import SimRate
@@ -455,6 +455,7 @@ class PlannerNode:
         # the simulator's ~holding, beside its ~contacts
         guard = TimeGuard(self.robot, self._stop, self.contacts_topic.rsplit("/", 1)[0] + "/holding")
         last_reserved = last_tick = rospy.get_time()
+        last_announced = (self.mission.state, self.mission.follower)
         was_driving = stale = False
         while not rospy.is_shutdown():
             now = rospy.get_time()   # sim time: the step is what the simulator advanced, at any rtf
@@ -506,10 +507,12 @@ class PlannerNode:
                                   "(sim), %d contacts", self.robot, pose[0], pose[1], rec.goal_error,
                                   rec.driven_distance, rec.drive_time_s, self.contacts)
                 self._publish_result(final=True)
-            # every 0.2 s, parked too: the heartbeat the peers' liveness checks
-            if (was_driving and not driving) or tick.events or now - last_reserved >= 0.2:
+            # a new path (a goal, a replan, a siding) or state at once, else the heartbeat the peers'
+            # liveness checks (parked too); the peers cut the path at where tf says the robot is
+            announced = (self.mission.state, self.mission.follower)
+            if announced != last_announced or tick.events or now - last_reserved >= HEARTBEAT:
                 self._publish_reserved(pose)
-                last_reserved = now
+                last_reserved, last_announced = now, announced
             self.fleet.publish_status(self.mission)
             self._step_growth(now)
             was_driving = driving
