@@ -154,7 +154,7 @@ def test_a_mapper_on_its_way_holds_the_first_scans_until_it_listens_then_each_sc
     cond = threading.Condition()
     ml = MapperLockstep(["r1", "r2"], period=0.2)
     start = MapperStart(ml, ["r1", "r2"], lambda n: True)
-    assert start.late(0.2) == ["mapper"] and start.waiting_for("mapper") == "the mapper to start"
+    assert start.late(0.2) == [MapperStart.MAPPER] and start.waiting_for(MapperStart.MAPPER) == "the mapper to start"
 
     def later():
         time.sleep(0.2)
@@ -184,7 +184,7 @@ def test_the_first_scans_wait_until_the_mapper_listens_to_every_robot_it_maps():
     ml = MapperLockstep(["r1", "r2"], period=0.2)
     listening = {"r1": True, "r2": False}
     start = MapperStart(ml, ["r1", "r2"], lambda n: listening[n])
-    assert start.late(0.2) == ["mapper"]
+    assert start.late(0.2) == [MapperStart.MAPPER]
     ml.mapped("r1", 0.0)
     assert start.late(0.2) == ["r2"] and start.waiting_for("r2") == "the mapper to listen to r2's scans"
     listening["r2"] = True
@@ -192,3 +192,13 @@ def test_the_first_scans_wait_until_the_mapper_listens_to_every_robot_it_maps():
     listening["r2"] = False
     _, warned = _waiter(start, 0.2, threading.Condition(), timeout=0.1)
     assert len(warned) == 1 and "does not listen to r2's scans" in warned[0] and start.late(0.2) == []
+
+
+def test_a_robot_named_mapper_is_waited_for_as_a_robot():
+    """The start's "no mapper yet" is not a ROS name: a robot called mapper is told apart from it."""
+    ml = MapperLockstep(["mapper"], period=0.2)
+    start = MapperStart(ml, ["mapper"], lambda n: False)
+    assert start.late(0.2) == [MapperStart.MAPPER] != ["mapper"]
+    ml.mapped("mapper", 0.0)
+    assert start.late(0.2) == ["mapper"] and start.waiting_for("mapper") == "the mapper to listen to mapper's scans"
+    assert "does not listen to mapper's scans" in start.timed_out("mapper")

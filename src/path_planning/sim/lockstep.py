@@ -138,6 +138,8 @@ class MapperStart:
     subscriber counts the connection. A timeout lets the simulation run on without it (the mapper
     is followed from whenever it reports)."""
 
+    MAPPER = "<mapper>"   # who is late while no mapper reports: not a ROS name, so no robot's
+
     def __init__(self, mapper: MapperLockstep, names, ready: Callable[[str], bool]):
         self.mapper = mapper
         self.names = list(names)
@@ -148,18 +150,18 @@ class MapperStart:
         if self.gave_up:
             return []
         if not self.mapper.started():
-            return ["mapper"]
+            return [self.MAPPER]
         return [n for n in self.names if not self.ready(n)]
 
     def release(self, name: str) -> None:
         self.gave_up = True
 
     def waiting_for(self, name: str) -> str:
-        return "the mapper to start" if name == "mapper" else f"the mapper to listen to {name}'s scans"
+        return "the mapper to start" if name == self.MAPPER else f"the mapper to listen to {name}'s scans"
 
     def timed_out(self, name: str) -> str:
         self.gave_up = True
-        if name == "mapper":
+        if name == self.MAPPER:
             return "no mapper started: the simulator runs on; scans it misses before it starts are not mapped"
         return (f"the mapper does not listen to {name}'s scans yet: the simulator runs on; {name}'s scans it "
                 f"misses are not mapped")
