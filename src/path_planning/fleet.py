@@ -184,6 +184,9 @@ def launch_args(fleet: Fleet) -> List[Tuple[str, str, str]]:
          ("lidar_noise", "0.0", "std of the noise on each laser range, m"),
          ("await_mapper", "", "true: at rtf 0 the simulator's first scans wait until a mapper listens to every "
                               "robot it maps (mapping.launch); empty: the simulator's default (they do not)"),
+         ("await_controllers", "$(arg planners)", "at rtf 0 the simulator holds after its first odometry until these "
+                                                  "robots' planners have sent their first command, so that all set off "
+                                                  "at the same sim time (another host's too: name them); empty or none: no wait"),
          ("goals", "true", "false: every robot waits for a goal (rviz, move_base, an explorer), whatever the file says"),
          ("bounds", "", "planning bounds 'x_min x_max y_min y_max', m; empty: the world's"),
          ("algorithm", "", "every robot's algorithm; empty: the fleet file's"),
@@ -235,6 +238,8 @@ def launch_xml(fleet: Fleet, rviz_config: str = "") -> str:
           '      <param name="odom_noise" value="$(arg odom_noise)"/>',
           '      <param name="lidar_noise" value="$(arg lidar_noise)"/>',
           '''      <param if="$(eval arg('await_mapper') != '')" name="await_mapper" value="$(arg await_mapper)"/>''',
+          '''      <param if="$(eval [n for n in arg('await_controllers').split() if n != 'none'] != [])" '''
+          '''name="await_controllers" value="$(eval ' '.join([n for n in arg('await_controllers').split() if n != 'none']))"/>''',
           '      <param name="publish_map_tf" value="$(arg map_tf)"/>',
           '      <rosparam subst_value="true">',
           '        robots:']

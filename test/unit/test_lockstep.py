@@ -2,7 +2,7 @@
 import threading
 import time
 
-from path_planning.sim.lockstep import Lockstep, MapperLockstep, MapperStart, hold
+from path_planning.sim.lockstep import ControllersStart, Lockstep, MapperLockstep, MapperStart, hold
 
 
 def test_a_driven_robot_holds_the_sim_its_lag_after_its_last_command():
@@ -202,3 +202,43 @@ def test_a_robot_named_mapper_is_waited_for_as_a_robot():
     ml.mapped("mapper", 0.0)
     assert start.late(0.2) == ["mapper"] and start.waiting_for("mapper") == "the mapper to listen to mapper's scans"
     assert "does not listen to mapper's scans" in start.timed_out("mapper")
+
+
+def test_the_start_waits_for_every_controller_to_connect_then_for_its_first_command():
+    """Before the first step: until each awaited robot's controller is ready (it would get the first
+    pose); after the first odometry: until each has sent a command, a stop included."""
+    ready = {"r1": False, "r2": False}
+    start = ControllersStart(["r1", "r2"], lambda n: ready[n])
+    assert start.late(0.0) == ["r1", "r2"] and start.waiting_for("r1") == "r1's controller to connect"
+    ready["r1"] = True
+    assert start.late(0.0) == ["r2"]
+    ready["r2"] = True
+    assert start.late(0.0) == []
+    start.stepped = True
+    assert start.late(0.033) == ["r1", "r2"] and start.waiting_for("r2") == "r2's first cmd_vel"
+    cond = threading.Condition()
+
+    def commands():
+        time.sleep(0.05)
+        with cond:
+            start.command("r2")   # r2's planner found no path: a stop
+            cond.notify()
+        time.sleep(0.05)
+        with cond:
+            start.command("r1")
+            cond.notify()
+
+    threading.Thread(target=commands).start()
+    took, warned = _waiter(start, 0.033, cond)
+    assert warned == [] and 0.08 < took < 1.0 and start.late(0.033) == []
+
+
+def test_a_controller_that_never_comes_is_named_and_the_start_runs_on():
+    start = ControllersStart(["r1", "r2"], lambda n: n == "r1")
+    _, warned = _waiter(start, 0.0, threading.Condition(), timeout=0.1)
+    assert len(warned) == 1 and warned[0].startswith("r2: no controller publishes its cmd_vel and listens to /tf")
+    assert start.late(0.0) == [] and start.late(1.0) == []
+    start = ControllersStart(["r1"], lambda n: True)
+    start.stepped = True
+    _, warned = _waiter(start, 0.033, threading.Condition(), timeout=0.1)
+    assert len(warned) == 1 and warned[0].startswith("r1: no cmd_vel from its controller since the start")

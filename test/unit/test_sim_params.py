@@ -41,12 +41,21 @@ def test_from_dict_types_and_robots():
     ({"clock_rate": 200.0}, ["clock_rate", "step_rate"]),
     ({"clock_rate": 0.0}, ["clock_rate", "positive"]),
     ({"sync_publish": "yes"}, ["sync_publish", "true or false"]),
+    ({"await_controllers": "r1 r3"}, ["await_controllers", "r3", "not among the robots"]),
+    ({"await_controllers": 3}, ["await_controllers", "robot names"]),
+    ({"controllers_timeout": -1.0}, ["controllers_timeout", ">= 0"]),
 ])
 def test_bad_params_name_the_key(d, words):
     with pytest.raises(ParamError) as e:
         SimParams.from_dict(d)
     for w in words:
         assert w in str(e.value)
+
+
+def test_awaited_controllers_from_a_string_or_a_list():
+    assert SimParams.from_dict({"await_controllers": "r1 r2"}).await_controllers == ("r1", "r2")
+    assert SimParams.from_dict({"await_controllers": ["r2"]}).await_controllers == ("r2",)
+    assert SimParams.from_dict({"await_controllers": ""}).await_controllers == ()
 
 
 def test_parse_robots_rejects_non_numbers():

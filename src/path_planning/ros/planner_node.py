@@ -405,6 +405,21 @@ class PlannerNode:
     def _stop(self):
         self.pub_cmd.publish(Twist())
 
+    def _announce_controller(self, wait: float = 5.0) -> None:
+        """The first command, once the first plan is made: a simulator at rtf 0 holds sim time until
+        every planner's (sim_node ``~await_controllers``), so that all robots set off at one sim time.
+        A driving robot's first tick sends it, any other a stop. A command sent before the base's
+        subscription is up is lost: wait for it (``wait`` s of wall time at most; warned)."""
+        deadline = time.monotonic() + wait
+        while self.pub_cmd.get_num_connections() == 0 and not rospy.is_shutdown():
+            if time.monotonic() > deadline:
+                rospy.logwarn("%s: nothing subscribes to %s after %.0f s (wall): is the robot's base or the "
+                              "simulator up?", self.robot, self.pub_cmd.resolved_name, wait)
+                break
+            time.sleep(0.01)
+        if self.mission.state != State.DRIVING:
+            self._stop()
+
     def _sense(self, pose, peers) -> None:
         """Feed the obstacle layer: the latest scan, and boxes dropped from rviz."""
         with self._goal_lock:
@@ -451,6 +466,7 @@ class PlannerNode:
         self._publish_reserved(pose)
         if self.goal_param is not None:
             self.start_goal(self.goal_param, pose)
+        self._announce_controller()
         rate = SimRate(self.rate_hz)
         # the simulator's ~holding, beside its ~contacts
         guard = TimeGuard(self.robot, self._stop, self.contacts_topic.rsplit("/", 1)[0] + "/holding")

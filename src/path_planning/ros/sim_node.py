@@ -51,7 +51,7 @@ except ImportError as exc:   # a checkout newer than its build
 from path_planning.ros.conversions import set_yaw, stamp_of, yaw_of
 from path_planning.ros.faults import init_node
 from path_planning.ros.topics import publisher
-from path_planning.sim.lockstep import Lockstep, MapperLockstep, MapperStart, hold
+from path_planning.sim.lockstep import ControllersStart, Lockstep, MapperLockstep, MapperStart, hold
 from path_planning.sim.params import SimParams, resolve_paths, robots_to_list
 from path_planning.sim.robot import LEFT_JOINT, RIGHT_JOINT, LinkFrame, Pose2D, read_frames
 from path_planning.world import load_world
@@ -164,6 +164,9 @@ class SimNode:
                             if self.lockstep is not None and params.mapper_timeout > 0 else None)
         self.mapper_start = (MapperStart(self.mapper_lock, sim.robot_names, self._mapper_listens)
                              if self.mapper_lock is not None and params.await_mapper else None)
+        # ... and, after the first odometry, every awaited planner's first command
+        self.controllers_start = (ControllersStart(params.await_controllers, self._controller_listens)
+                                  if self.lockstep is not None and params.await_controllers else None)
         self._mapper_ids: Dict[str, str] = {}   # per robot: the node that reports on its scans
         self._mapped_subs = {n: rospy.Subscriber(f"/{n}/scan_mapped", Header, self._on_scan_mapped, callback_args=n,
                                                  queue_size=10) for n in sim.robot_names} if self.mapper_lock else {}
@@ -217,6 +220,8 @@ class SimNode:
             self._commands[name] = (msg.linear.x, msg.angular.z)
             if self.lockstep is not None:
                 self.lockstep.command(name, self.sim.time, msg.linear.x, msg.angular.z)
+                if self.controllers_start is not None:
+                    self.controllers_start.command(name)
                 self._lock.notify()
 
     def _on_scan_mapped(self, msg: Header, name: str) -> None:
@@ -300,6 +305,11 @@ class SimNode:
 
     def spin(self) -> None:
         p = self.params
+        if self.controllers_start is not None:
+            rospy.loginfo("sim: waiting for the controllers of %s before the first step",
+                          ", ".join(self.controllers_start.names))
+            self._wait_start(self.controllers_start, self.sim.time)
+            self.controllers_start.stepped = True
         wall0, sim0 = time.perf_counter(), self.sim.time
         while not rospy.is_shutdown():
             if self._requests:
@@ -313,6 +323,8 @@ class SimNode:
             if self.mapper_lock is not None and state.scan_tick:
                 self._hold_mapper(state.time)
             self.publish(state)
+            if self.controllers_start is not None and state.odom_tick:
+                self._hold_start(state.time)
             if self.lockstep is not None:
                 self._hold(state.time)
             elif p.rtf > 0:
@@ -344,6 +356,31 @@ class SimNode:
             return
         self._publish_clock(t)
         self._wait(self.lockstep, t, self.params.lockstep_timeout, lambda n: self._cmd_subs[n].get_num_connections() > 0)
+
+    def _hold_start(self, t: float) -> None:
+        """Once, after the first odometry (the planners need a pose): hold sim time ``t`` until every
+        awaited controller has sent its first command, so that no robot sets off at a sim time the
+        host's speed decides."""
+        start = self.controllers_start
+        rospy.loginfo("sim: holding at t=%.3f s until the first cmd_vel of %s", t, ", ".join(start.names))
+        self._publish_clock(t)
+        self._wait_start(start, t)
+        self.controllers_start = None
+
+    def _wait_start(self, start: ControllersStart, t: float) -> None:
+        """Hold sim time ``t`` for ``start``, serving requests (a box, a reset) meanwhile."""
+        while not rospy.is_shutdown():
+            with self._lock:
+                if not start.late(t):
+                    return
+            self._handle_requests()
+            self._wait(start, t, self.params.controllers_timeout, lambda n: True)
+
+    def _controller_listens(self, name: str) -> bool:
+        """Whether a node publishes ``name``'s cmd_vel (after the handshake: its caller id is known)
+        and is among the connections of /tf's publisher, so the first pose reaches it."""
+        tf_to = {getattr(c, "endpoint_id", None) for c in list(self.tf_pub.impl.connections)}
+        return any(getattr(c, "callerid_pub", None) in tf_to for c in list(self._cmd_subs[name].impl.connections))
 
     def _hold_mapper(self, t: float) -> None:
         """Lockstep with the mapper: before the scans at sim time ``t`` go out, wait until it is done

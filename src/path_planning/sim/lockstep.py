@@ -9,8 +9,8 @@ next one arrives. A robot at rest, or whose controller went away, holds nothing.
 No controller rate is configured here: a controller slower than ``lag`` makes the wait time out
 (``timeout`` s of wall time), which doubles that robot's lag (up to ``max_lag``, then it holds nothing)
 and says so; the lag is back to ``lag`` once the robot is told to stop. ``MapperLockstep`` does the
-same for a mapper's scans (one scan period at most), and ``MapperStart`` for a mapper that is
-still starting. ROS-free: the simulator node calls ``command``
+same for a mapper's scans (one scan period at most), ``MapperStart`` for a mapper that is
+still starting, and ``ControllersStart`` for planners that are still starting. ROS-free: the simulator node calls ``command``
 / ``mapped`` from its callbacks (under a lock) and ``late`` / ``hold`` from its loop.
 """
 from __future__ import annotations
@@ -165,6 +165,47 @@ class MapperStart:
             return "no mapper started: the simulator runs on; scans it misses before it starts are not mapped"
         return (f"the mapper does not listen to {name}'s scans yet: the simulator runs on; {name}'s scans it "
                 f"misses are not mapped")
+
+
+class ControllersStart:
+    """A fleet's planners take seconds of wall time to start and to plan their first path; at rtf 0
+    sim time would run on meanwhile (tens of seconds), and each robot would set off at a sim time
+    that the host's speed decides. So the simulation waits before its first step until each of
+    ``names`` has a controller that is ``ready`` (the node's test: it publishes the robot's cmd_vel
+    and listens to /tf, so the first pose reaches it), and after its first odometry until each has
+    sent its first command (a planner with nothing to drive to sends a stop): every robot sets off at
+    the same sim time on a fast or a loaded host. A timeout lets it run on without the controllers
+    that did not come."""
+
+    def __init__(self, names, ready: Callable[[str], bool]):
+        self.names = list(names)
+        self.ready = ready
+        self.stepped = False   # False: before the first step (controllers connect); True: first commands
+        self._waiting = set(self.names)
+        self.gave_up = False
+
+    def command(self, name: str) -> None:
+        """``name``'s controller sent a command."""
+        self._waiting.discard(name)
+
+    def late(self, t: float) -> List[str]:
+        if self.gave_up:
+            return []
+        if not self.stepped:
+            return [n for n in self.names if n in self._waiting and not self.ready(n)]
+        return [n for n in self.names if n in self._waiting]
+
+    def release(self, name: str) -> None:
+        self._waiting.discard(name)
+
+    def waiting_for(self, name: str) -> str:
+        return f"{name}'s first cmd_vel" if self.stepped else f"{name}'s controller to connect"
+
+    def timed_out(self, name: str) -> str:
+        self.gave_up = True
+        what = "no cmd_vel from its controller" if self.stepped else "no controller publishes its cmd_vel and listens to /tf"
+        return (f"{name}: {what} since the start: the simulator runs on without waiting for it (it sets off at "
+                f"whatever sim time its first command comes)")
 
 
 BEAT_EVERY = 0.5   # s of wall time between two "still holding" calls of a long hold

@@ -50,6 +50,10 @@ class SimParams:
                                           #   that robot until the mapper catches up (warned); 0 (or lockstep_lag 0): never wait for it
     await_mapper: bool = False            # at rtf 0 with the mapper wait on: a mapper is on its way (mapping.launch);
                                           #   the first scans wait until it listens (up to mapper_timeout)
+    await_controllers: Tuple[str, ...] = ()  # at rtf 0 with lockstep on: robots whose controllers (planners) are
+                                          #   on their way; after the first odometry the simulation holds until
+                                          #   each has sent its first command (sim/lockstep.py ControllersStart)
+    controllers_timeout: float = 60.0     # s of wall time that start waits at most
     gui: bool = False                     # open the pybullet window instead of DIRECT mode
     physics_rate: float = 120.0           # Hz, physics steps per simulated second (240 Hz cost the core 36 % more
                                           #   CPU with 8 robots for the same contacts: bench/results/determinism.md)
@@ -93,7 +97,8 @@ class SimParams:
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0):
                 raise ParamError(f"parameter '{name}' must be a positive number, got {v!r}")
-        for name in ("rtf", "lidar_noise", "odom_noise", "wheel_friction", "lockstep_lag", "mapper_timeout"):
+        for name in ("rtf", "lidar_noise", "odom_noise", "wheel_friction", "lockstep_lag", "mapper_timeout",
+                     "controllers_timeout"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0):
                 raise ParamError(f"parameter '{name}' must be a number >= 0, got {v!r}")
@@ -121,6 +126,10 @@ class SimParams:
             if not all(math.isfinite(v) for v in (r.x, r.y, r.yaw)):
                 raise ParamError(f"robot '{r.name}' spawn pose ({r.x}, {r.y}, {r.yaw}) is not finite")
             seen.add(r.name)
+        unknown = [n for n in self.await_controllers if n not in seen]
+        if unknown:
+            raise ParamError(f"parameter 'await_controllers' names {', '.join(unknown)}, not among the robots "
+                             f"({', '.join(r.name for r in self.robots)})")
 
     @property
     def dt(self) -> float:
@@ -139,6 +148,9 @@ class SimParams:
         for key, value in d.items():
             if key == "robots":
                 kwargs[key] = parse_robots(value)
+                continue
+            if key == "await_controllers":
+                kwargs[key] = parse_names(key, value)
                 continue
             kwargs[key] = _coerce(key, value, type(getattr(defaults, key)))
         return cls(**kwargs)
@@ -185,6 +197,15 @@ def parse_robots(value: Any) -> Tuple[RobotSpec, ...]:
             vals[k] = float(v)
         out.append(RobotSpec(name=str(item["name"]), **vals))
     return tuple(out)
+
+
+def parse_names(key: str, value: Any) -> Tuple[str, ...]:
+    """Robot names as a list, or one string of them apart by spaces or commas ("" = none)."""
+    if isinstance(value, str):
+        return tuple(n for n in value.replace(",", " ").split() if n)
+    if isinstance(value, Sequence) and all(isinstance(n, str) for n in value):
+        return tuple(value)
+    raise ParamError(f"parameter '{key}' must be robot names (a list, or one string apart by spaces), got {value!r}")
 
 
 def robots_to_list(robots: Sequence[RobotSpec]) -> list:
