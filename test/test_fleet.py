@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """rostest: every robot of the fleet (``/fleet/robots``) plans, drives to its goal and arrives with
 no contact. Params (private): ``sim_time_limit`` (s of sim time all must have arrived by),
-``goal_tolerance`` (m), ``expect`` (robots whose result must arrive: default every fleet robot)."""
+``goal_tolerance`` (m), ``expect`` (robots whose result must arrive: default every fleet robot),
+``set_off_by`` (s of sim time: each robot's final result came at most this long after its drive
+time: it set off at the start, not after sim time ran on while the nodes started; 0: unchecked)."""
 import json
 import time
 import unittest
@@ -18,7 +20,7 @@ class FleetTest(unittest.TestCase):
         while not rospy.has_param("/fleet/robots") and time.time() < deadline:
             time.sleep(0.1)
         self.robots = list(rospy.get_param("~expect", rospy.get_param("/fleet/robots")))
-        self.results, self.contacts = {}, {}
+        self.results, self.contacts, self.received = {}, {}, {}
         for r in self.robots:
             rospy.Subscriber(f"/{r}/planner/result", String, self._on_result, callback_args=r)
         rospy.Subscriber("/sim/contacts", DiagnosticArray, self._on_contacts)
@@ -27,6 +29,7 @@ class FleetTest(unittest.TestCase):
         data = json.loads(msg.data)
         if data.get("final"):
             self.results[robot] = data
+            self.received[robot] = rospy.get_time()
 
     def _on_contacts(self, msg):
         for st in msg.status:
@@ -48,6 +51,10 @@ class FleetTest(unittest.TestCase):
             self.assertTrue(res["success"], f"{r}: {res['status']} {res['reason']}")
             self.assertTrue(res["arrived"], f"{r} did not arrive: {res}")
             self.assertLessEqual(res["goal_error"], tol, f"{r} goal error {res['goal_error']:.3f} m")
+        set_off_by = rospy.get_param("~set_off_by", 0.0)
+        for r, res in self.results.items() if set_off_by else ():
+            self.assertLessEqual(self.received[r] - res["drive_time_s"], set_off_by,
+                                 f"{r} set off at t={self.received[r] - res['drive_time_s']:.2f} s of sim time")
         time.sleep(1.0)
         self.assertTrue(set(self.robots) <= set(self.contacts), f"contacts seen: {self.contacts}")
         self.assertEqual(sum(self.contacts.values()), 0, f"the simulator counted contacts: {self.contacts}")

@@ -406,10 +406,11 @@ class PlannerNode:
         self.pub_cmd.publish(Twist())
 
     def _announce_controller(self, wait: float = 5.0) -> None:
-        """The first command, once the first plan is made: a simulator at rtf 0 holds sim time until
-        every planner's (sim_node ``~await_controllers``), so that all robots set off at one sim time.
-        A driving robot's first tick sends it, any other a stop. A command sent before the base's
-        subscription is up is lost: wait for it (``wait`` s of wall time at most; warned)."""
+        """The first command, once the first plan is made (on a map: before waiting for it): a
+        simulator at rtf 0 holds sim time until every planner's (sim_node ``~await_controllers``), so
+        that all robots set off at one sim time. A driving robot's first tick sends it, any other a
+        stop. A command sent before the base's subscription is up is lost: wait for it (``wait`` s of
+        wall time at most; warned)."""
         deadline = time.monotonic() + wait
         while self.pub_cmd.get_num_connections() == 0 and not rospy.is_shutdown():
             if time.monotonic() > deadline:
@@ -462,11 +463,14 @@ class PlannerNode:
 
     def spin(self):
         pose = self.wait_for_pose()
+        if self.map_source.source != "world":
+            self._announce_controller()   # the map may need the simulation to run: a mapper maps its scans
         self.map_source.wait()
         self._publish_reserved(pose)
         if self.goal_param is not None:
             self.start_goal(self.goal_param, pose)
-        self._announce_controller()
+        if self.map_source.source == "world":
+            self._announce_controller()
         rate = SimRate(self.rate_hz)
         # the simulator's ~holding, beside its ~contacts
         guard = TimeGuard(self.robot, self._stop, self.contacts_topic.rsplit("/", 1)[0] + "/holding")

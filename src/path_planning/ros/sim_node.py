@@ -310,6 +310,9 @@ class SimNode:
                           ", ".join(self.controllers_start.names))
             self._wait_start(self.controllers_start, self.sim.time)
             self.controllers_start.stepped = True
+            if not p.publish_map_tf:   # their poses need a localization node, which needs the simulation to run
+                rospy.loginfo("sim: map -> rX/odom comes from a localization node: no hold for the first commands")
+                self.controllers_start = None
         wall0, sim0 = time.perf_counter(), self.sim.time
         while not rospy.is_shutdown():
             if self._requests:

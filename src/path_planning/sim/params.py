@@ -52,7 +52,9 @@ class SimParams:
                                           #   the first scans wait until it listens (up to mapper_timeout)
     await_controllers: Tuple[str, ...] = ()  # at rtf 0 with lockstep on: robots whose controllers (planners) are
                                           #   on their way; after the first odometry the simulation holds until
-                                          #   each has sent its first command (sim/lockstep.py ControllersStart)
+                                          #   each has sent its first command (sim/lockstep.py ControllersStart;
+                                          #   that hold only with publish_map_tf: else a localization node must
+                                          #   see the simulation run before the planners have a pose)
     controllers_timeout: float = 60.0     # s of wall time that start waits at most
     gui: bool = False                     # open the pybullet window instead of DIRECT mode
     physics_rate: float = 120.0           # Hz, physics steps per simulated second (240 Hz cost the core 36 % more
