@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """Determinism in sim time: the same seeded fleet run (params/fleet.yaml, the thesis's two robots,
 rtf:=0) once as the host is, once with two CPU-burning processes beside it. Prints each robot's
-arrival, contacts and driven distance for both runs, and whether they agree (same arrivals and
-contact counts, driven distances within 5 %).
+arrival, contacts, driven distance and the sim time it set off at (its final result's time less its
+driving time: up to a second of settling at the goal is included) for both runs, and whether they
+agree (same arrivals and contact counts, driven distances within 5 %, set off within 1 s).
 
     source env.sh && python3 bench/determinism.py [--fleet params/fleet.yaml] [--burners 2] [ARG:=VALUE ...]
 
@@ -31,12 +32,14 @@ while not rospy.has_param('/fleet/robots'): time.sleep(0.1)
 robots, res = rospy.get_param('/fleet/robots'), {}
 def on(msg, r):
     d = json.loads(msg.data)
-    if d.get('final'): res[r] = d
+    if d.get('final'):
+        res[r] = d
+        d['set_off'] = rospy.get_time() - (d.get('drive_time_s') or 0.0)   # sim time it set off (+ settling)
 for r in robots: rospy.Subscriber('/%s/planner/result' % r, String, on, callback_args=r)
 deadline = time.time() + float(sys.argv[1])
 while time.time() < deadline and not all(res.get(r, {}).get('arrived') for r in robots): time.sleep(0.2)
 time.sleep(1.0)
-print(json.dumps({r: {k: res.get(r, {}).get(k) for k in ('arrived', 'contacts', 'driven_distance', 'drive_time_s', 'goal_error')}
+print(json.dumps({r: {k: res.get(r, {}).get(k) for k in ('arrived', 'contacts', 'driven_distance', 'drive_time_s', 'goal_error', 'set_off')}
                   for r in robots}))
 """
 
@@ -71,16 +74,17 @@ def main(argv=None):
     a = ap.parse_args(argv)
     runs = {"as is": run(a.fleet, 0, a.timeout, a.args),
             f"{a.burners} burners": run(a.fleet, a.burners, a.timeout, a.args)}
-    print("run        | robot | arrived | contacts | driven m | driving s (sim) | goal error m")
+    print("run        | robot | arrived | contacts | driven m | set off at s (sim) | driving s (sim) | goal error m")
     for name, res in runs.items():
         for r, d in res.items():
             print(f"{name:<10} | {r:<5} | {d['arrived']!s:<7} | {d['contacts']!s:>8} | {d['driven_distance'] or 0:8.2f} | "
-                  f"{d['drive_time_s'] or 0:15.1f} | {d['goal_error'] or 0:.3f}")
+                  f"{d['set_off'] or 0:17.1f} | {d['drive_time_s'] or 0:15.1f} | {d['goal_error'] or 0:.3f}")
     a_, b_ = runs.values()
     same = all(a_[r]["arrived"] == b_[r]["arrived"] and a_[r]["contacts"] == b_[r]["contacts"] == 0 and
                abs((a_[r]["driven_distance"] or 0) - (b_[r]["driven_distance"] or 0)) <= 0.05 * (a_[r]["driven_distance"] or 1)
+               and abs((a_[r]["set_off"] or 0) - (b_[r]["set_off"] or 0)) <= 1.0
                for r in a_)
-    print(f"same arrivals, 0 contacts, driven distances within 5 %: {'yes' if same else 'NO'}")
+    print(f"same arrivals, 0 contacts, driven distances within 5 %, set off within 1 s: {'yes' if same else 'NO'}")
     return 0 if same else 1
 
 

@@ -102,16 +102,42 @@ class Decision:
     give_way_to: List[str] = field(default_factory=list)
 
 
+SHORT_PATH = 64   # points: a shorter path is searched in plain Python (5 µs for 12 points, numpy 28 µs)
+
+
 def remaining_path(path: np.ndarray, position: Sequence[float]) -> np.ndarray:
-    """The rest of ``path`` from its point closest to ``position`` (prefixed by that point)."""
+    """The rest of ``path`` from its point closest to ``position`` (prefixed by that point). Every
+    control step cuts each driving peer's announced path so."""
     path = np.asarray(path, dtype=float).reshape(-1, 2)
     if len(path) == 1:
         return path.copy()
-    i, x, y = nearest_on_polyline(np.asarray(position[:2], dtype=float), path)
+    if len(path) <= SHORT_PATH:
+        i, x, y = _nearest_on_short(path.tolist(), float(position[0]), float(position[1]))
+    else:
+        i, x, y = nearest_on_polyline(np.asarray(position[:2], dtype=float), path)
     out = np.empty((len(path) - i, 2))
     out[0] = x, y
     out[1:] = path[i + 1:]
     return out
+
+
+def _nearest_on_short(path: List[List[float]], px: float, py: float) -> Tuple[int, float, float]:
+    """geometry.nearest_on_polyline without numpy: (segment, x, y) of the closest point, the first
+    of equally close ones."""
+    best, bi, bx, by = math.inf, 0, path[0][0], path[0][1]
+    ax, ay = path[0]
+    for i in range(len(path) - 1):
+        ex, ey = path[i + 1]
+        dx, dy = ex - ax, ey - ay
+        d2 = dx * dx + dy * dy
+        t = ((px - ax) * dx + (py - ay) * dy) / d2 if d2 > 1e-12 else 0.0
+        t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)
+        cx, cy = ax + t * dx, ay + t * dy
+        d = (px - cx) ** 2 + (py - cy) ** 2
+        if d < best:
+            best, bi, bx, by = d, i, cx, cy
+        ax, ay = ex, ey
+    return bi, bx, by
 
 
 def in_way(point: Sequence[float], peer: Peer, distance: float) -> bool:

@@ -248,6 +248,23 @@ def test_sidings_lie_outside_every_band_and_in_free_space():
     assert np.all((cands[:, 0] >= x0 + 0.5) & (cands[:, 0] <= x1 - 0.5) & (cands[:, 1] >= y0 + 0.5) & (cands[:, 1] <= y1 - 0.5))
 
 
+def test_a_short_path_is_cut_where_the_numpy_search_cuts_it():
+    """remaining_path searches paths of up to SHORT_PATH points in plain Python: the same cut as
+    geometry.nearest_on_polyline, over random paths, points on them, beside them and at vertices."""
+    from path_planning.coordination import SHORT_PATH, _nearest_on_short
+    from path_planning.geometry import nearest_on_polyline
+    rng = np.random.default_rng(7)
+    for k in [2, 3, 12, SHORT_PATH]:
+        for _ in range(200):
+            path = np.cumsum(rng.uniform(-0.6, 0.6, (k, 2)), axis=0)
+            q = path[rng.integers(k)] + (rng.normal(0, 0.3, 2) if rng.random() < 0.7 else 0.0)
+            i, x, y = nearest_on_polyline(q, path)
+            j, u, v = _nearest_on_short(path.tolist(), float(q[0]), float(q[1]))
+            assert (i, pytest.approx(x), pytest.approx(y)) == (j, u, v)
+    long = np.column_stack([np.linspace(0, 10, SHORT_PATH + 1), np.zeros(SHORT_PATH + 1)])
+    assert remaining_path(long, (5.05, 0.2))[0].tolist() == pytest.approx([5.05, 0.0])
+
+
 def test_geometry_helpers_and_params():
     assert point_to_polyline(np.array([[1.0, 1.0]]), np.array([[0, 0], [2, 0]]))[0] == pytest.approx(1.0)
     assert point_to_polyline(np.array([[3.0, 4.0]]), np.array([[0.0, 0.0]]))[0] == pytest.approx(5.0)
