@@ -24,7 +24,7 @@ class SimHeldTest(unittest.TestCase):
     def setUp(self):
         self.lock = threading.Lock()
         self.logs, self.holding, self.results, self.zeros = [], [], [], []
-        self.answer, self.driving, self.last_scan = True, False, None
+        self.answer, self.driving, self.last_scan, self.answered = True, False, None, 0
         self.pub = rospy.Publisher("/r1/scan_mapped", Header, queue_size=10)
         rospy.Subscriber("/rosout", Log, lambda m: self.logs.append((time.monotonic(), m.name, m.level, m.msg)))
         rospy.Subscriber("/sim/holding", String, lambda m: self.holding.append(m.data))
@@ -45,9 +45,11 @@ class SimHeldTest(unittest.TestCase):
             self.last_scan = msg.header
             if self.answer:
                 self.pub.publish(msg.header)
+                self.answered += self.pub.get_num_connections() > 0   # reached the simulator
 
     def test_a_held_simulator_is_not_taken_for_dead(self):
-        wait_until(lambda: self.driving, 120, "r1 to drive")
+        # r1 sets off at the start: the simulator must have heard this mapper before it goes silent
+        wait_until(lambda: self.driving and self.answered >= 3, 120, "r1 to drive, 3 scans answered to the simulator")
         with self.lock:
             self.answer = False
         t0 = time.monotonic()
