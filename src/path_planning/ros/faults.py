@@ -63,15 +63,6 @@ class TimeGuard:
         return False
 
 
-def revive_timer(owner, attr: str, what: str) -> None:
-    """A ``rospy.Timer`` made without ``reset`` dies on a jump back in time (its thread raises
-    ROSTimeMovedBackwardsException); start it again, with ``reset``, and say so."""
-    timer = getattr(owner, attr, None)
-    if isinstance(timer, rospy.Timer) and not timer.is_alive():
-        setattr(owner, attr, rospy.Timer(timer._period, timer._callback, reset=True))
-        rospy.logwarn("%s: restarted after the jump back in time", what)
-
-
 EXIT_GRACE = 10.0   # s of wall time; roslaunch escalates to SIGTERM after 15
 
 

@@ -71,6 +71,14 @@ class MoveBaseServer:
         self.server.register_preempt_callback(self._on_preempt)
         self.plan_service = rospy.Service("move_base/make_plan", GetPlan, self._make_plan)
         self.server.start()
+        # actionlib's status timer is a rospy.Timer on sim time: its thread woke at every /clock to
+        # publish at 5 Hz (a twentieth of a planner's CPU among eight) and died on a jump back in
+        # time. The control loop publishes the status instead, at the same rate of sim time.
+        a = self.server.action_server
+        if a.status_timer is not None:
+            a.status_timer.shutdown()
+        self._status_period = 1.0 / a.status_frequency if a.status_frequency > 0 else math.inf
+        self._next_status = -math.inf
 
     # -- callbacks (actionlib's threads): queue only ------------------------------------------------
     def _on_goal(self):
@@ -116,6 +124,13 @@ class MoveBaseServer:
         getattr(self.server, f"set_{how}")(MoveBaseResult(), text)
 
     # -- the control loop's side -----------------------------------------------------------------------
+    def publish_status(self, now: float) -> None:
+        """The action's status (every goal's), every ``1 / actionlib_status_frequency`` s of sim time
+        ``now`` and once again after a jump back in time: what clients' ``wait_for_server`` waits for."""
+        if now < self._next_status - self._status_period or now >= self._next_status:
+            self.server.action_server.publish_status()
+            self._next_status = now + self._status_period
+
     def tick(self, pose) -> None:
         """Handle queued requests and end the active goal when it is done (a canceled or aborted
         goal leaves the mission idle: the node's loop then commands zero velocity)."""

@@ -44,7 +44,7 @@ from path_planning.planners import registry
 from path_planning.planners.result import PlanResult
 from path_planning.ros import markers as mk
 from path_planning.ros.conversions import path_msg, pose2d_of
-from path_planning.ros.faults import TimeGuard, init_node, revive_timer
+from path_planning.ros.faults import TimeGuard, init_node
 from path_planning.ros.fleet_peers import HEARTBEAT, FleetPeers, fleet_robots
 from path_planning.ros.map_source import MapSource
 from path_planning.ros.move_base_server import MoveBaseServer
@@ -485,8 +485,7 @@ class PlannerNode:
                 rate = SimRate(self.rate_hz)
                 continue
             dt, last_tick = max(now - last_tick, 0.0), now   # all of it: driving time in sim seconds
-            # actionlib's status timer dies on a jump back in time, possibly after we resumed
-            revive_timer(self.move_base.server.action_server, "status_timer", f"{self.robot} move_base status timer")
+            self.move_base.publish_status(now)
             self.await_fresh_odometry(now)
             pose = self.pose_of(self.robot)
             if pose is None:
