@@ -57,7 +57,8 @@ class ExplorationFaultsTest(unittest.TestCase):
     def test_a_map_that_cannot_be_saved_is_exit_status_1(self):
         out = self.finish(self.start("max_time:=5", "map_file:=/nonexistent/folder/map"), 150)
         said = [msg for name, _, msg in self.logs if name == "/explorer"]
-        self.assertTrue([m for m in said if "cannot save the map to /nonexistent/folder/map" in m], said[-5:])
+        # the node's own output (output="screen"): its last /rosout message may not get out before it exits
+        self.assertIn("cannot save the map to /nonexistent/folder/map", out, said[-5:])
         self.assertEqual(explorer_exit(out), 1, out[-3000:])
 
     def test_exploration_ends_unfinished_when_the_mapper_dies(self):
