@@ -238,8 +238,8 @@ def launch_xml(fleet: Fleet, rviz_config: str = "") -> str:
           '      <param name="odom_noise" value="$(arg odom_noise)"/>',
           '      <param name="lidar_noise" value="$(arg lidar_noise)"/>',
           '''      <param if="$(eval arg('await_mapper') != '')" name="await_mapper" value="$(arg await_mapper)"/>''',
-          '''      <param if="$(eval [n for n in arg('await_controllers').split() if n != 'none'] != [])" '''
-          '''name="await_controllers" value="$(eval ' '.join([n for n in arg('await_controllers').split() if n != 'none']))"/>''',
+          '''      <param name="await_controllers" '''
+          '''value="$(eval ' '.join([n for n in arg('await_controllers').split() if n != 'none']))"/>''',
           '      <param name="publish_map_tf" value="$(arg map_tf)"/>',
           '      <rosparam subst_value="true">',
           '        robots:']

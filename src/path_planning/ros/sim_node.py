@@ -89,6 +89,12 @@ def _transform(name: str, link: LinkFrame, stamp=None) -> TransformStamped:
     return t
 
 
+def _subscribers(pub) -> set:
+    """The nodes that ``pub`` sends to: rospy adds a subscriber's connection only after the handshake,
+    a moment after the subscriber counts it."""
+    return {getattr(c, "endpoint_id", None) for c in list(pub.impl.connections)}
+
+
 class _RobotIO:
     """Preallocated messages and publishers of one robot (messages are reused: rospy serializes
     synchronously in publish(), in either publishing mode)."""
@@ -346,9 +352,7 @@ class SimNode:
         if self._mapped_subs[name].get_num_connections() == 0:
             return True
         mapper = self._mapper_ids.get(name)
-        return mapper is not None and all(
-            any(getattr(c, "endpoint_id", None) == mapper for c in list(pub.impl.connections))
-            for pub in (self.io[name].scan_pub, self.tf_pub))
+        return mapper is not None and all(mapper in _subscribers(pub) for pub in (self.io[name].scan_pub, self.tf_pub))
 
     def _hold(self, t: float) -> None:
         """Lockstep: wait until no driven robot's command is overdue at sim time ``t`` (the clock has
@@ -382,7 +386,7 @@ class SimNode:
     def _controller_listens(self, name: str) -> bool:
         """Whether a node publishes ``name``'s cmd_vel (after the handshake: its caller id is known)
         and is among the connections of /tf's publisher, so the first pose reaches it."""
-        tf_to = {getattr(c, "endpoint_id", None) for c in list(self.tf_pub.impl.connections)}
+        tf_to = _subscribers(self.tf_pub)
         return any(getattr(c, "callerid_pub", None) in tf_to for c in list(self._cmd_subs[name].impl.connections))
 
     def _hold_mapper(self, t: float) -> None:
