@@ -237,9 +237,11 @@ def launch_xml(fleet: Fleet, rviz_config: str = "") -> str:
           '      <param name="seed" value="$(arg seed_sim)"/>',
           '      <param name="odom_noise" value="$(arg odom_noise)"/>',
           '      <param name="lidar_noise" value="$(arg lidar_noise)"/>',
-          '''      <param if="$(eval arg('await_mapper') != '')" name="await_mapper" value="$(arg await_mapper)"/>''',
-          '''      <param name="await_controllers" '''
-          '''value="$(eval ' '.join([n for n in arg('await_controllers').split() if n != 'none']))"/>''',
+          # the start waits only at rtf 0 in lockstep (the simulator warns of one set where it cannot apply)
+          '''      <param if="$(eval arg('await_mapper') != '' and float(arg('rtf')) == 0 and arg('lockstep'))" '''
+          '''name="await_mapper" value="$(arg await_mapper)"/>''',
+          '''      <param name="await_controllers" value="$(eval ' '.join([n for n in arg('await_controllers').split() '''
+          '''if n != 'none']) if float(arg('rtf')) == 0 and arg('lockstep') else '')"/>''',
           '      <param name="publish_map_tf" value="$(arg map_tf)"/>',
           '      <rosparam subst_value="true">',
           '        robots:']

@@ -55,6 +55,23 @@ def test_launch_and_rviz_have_one_of_everything_per_robot(tmp_path):
     assert os.path.isfile(launch) and os.path.isfile(rviz) and rviz in open(launch).read()
 
 
+@pytest.mark.parametrize("argv, waits", [
+    (["rtf:=1"], {"/sim/await_controllers": ""}),
+    (["rtf:=1", "await_mapper:=true"], {"/sim/await_controllers": ""}),
+    (["rtf:=0"], {"/sim/await_controllers": "r1 r2 r3"}),
+    (["rtf:=0", "await_mapper:=true"], {"/sim/await_controllers": "r1 r2 r3", "/sim/await_mapper": True}),
+    (["rtf:=0", "lockstep:=false", "await_mapper:=true"], {"/sim/await_controllers": ""}),
+    (["rtf:=0", "await_controllers:=none"], {"/sim/await_controllers": ""}),
+])
+def test_the_start_waits_reach_the_simulator_only_at_rtf_0_in_lockstep(tmp_path, argv, waits):
+    """Elsewhere they cannot apply, and the simulator warns of one that is set (SimParams.ignored_waits)."""
+    config, xmlloader = pytest.importorskip("roslaunch.config"), pytest.importorskip("roslaunch.xmlloader")
+    launch, _ = write(load_fleet(os.path.join(ROOT, "test", "fleets", "three.yaml")), str(tmp_path), TEMPLATE)
+    cfg = config.ROSLaunchConfig()
+    xmlloader.XmlLoader().load(launch, cfg, argv=argv, verbose=False)
+    assert {k: v.value for k, v in cfg.params.items() if "await" in k} == waits
+
+
 def test_an_override_the_fleet_does_not_declare_is_an_error_with_a_hint():
     fleet = load_fleet(os.path.join(ROOT, "test", "fleets", "three.yaml"))
     check_overrides(fleet, ["goal_r3:=none", "x_r3:=1", "seed:=4", "map_source_r2:=map", "goals:=false"])

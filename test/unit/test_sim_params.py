@@ -58,6 +58,17 @@ def test_awaited_controllers_from_a_string_or_a_list():
     assert SimParams.from_dict({"await_controllers": ""}).await_controllers == ()
 
 
+def test_a_start_wait_that_cannot_apply_is_named():
+    assert SimParams(rtf=0.0, await_controllers=("r1",), await_mapper=True).ignored_waits() == ()
+    lines = SimParams(rtf=1.0, await_controllers=("r1", "r2"), await_mapper=True).ignored_waits()
+    assert len(lines) == 2 and "await_controllers (r1, r2) is ignored: rtf is 1, not 0" in lines[0], lines
+    assert "await_mapper is ignored: rtf is 1" in lines[1], lines
+    assert "lockstep_lag is 0" in SimParams(rtf=0.0, lockstep_lag=0.0, await_controllers=("r1",)).ignored_waits()[0]
+    assert SimParams(rtf=0.0, mapper_timeout=0.0, await_mapper=True).ignored_waits() == (
+        "await_mapper is ignored: mapper_timeout is 0, so the first scans do not wait for a mapper",)
+    assert SimParams(rtf=1.0).ignored_waits() == ()
+
+
 def test_parse_robots_rejects_non_numbers():
     with pytest.raises(ParamError, match="x must be a number"):
         parse_robots([{"name": "r1", "x": "zero"}])

@@ -163,8 +163,7 @@ class SimNode:
         self.sim = sim
         self._lock = threading.Condition()
         # at rtf 0, hold the simulation for driven robots' next commands (sim/lockstep.py)
-        self.lockstep = (Lockstep(sim.robot_names, params.lockstep_lag)
-                         if params.rtf == 0 and params.lockstep_lag > 0 else None)
+        self.lockstep = Lockstep(sim.robot_names, params.lockstep_lag) if params.lockstep else None
         # ... and each scan for the mapper to be done with the robot's previous one
         self.mapper_lock = (MapperLockstep(sim.robot_names, 1.0 / params.lidar_rate)
                             if self.lockstep is not None and params.mapper_timeout > 0 else None)
@@ -207,6 +206,8 @@ class SimNode:
         self._clock = Clock()
         self.steps = 0
         self._publish_contacts(None, 0.0)
+        for line in params.ignored_waits():
+            rospy.logwarn("sim: %s", line)
         if self.mapper_lock:
             rospy.loginfo("sim: lockstep with a mapper reporting on /rX/scan_mapped: each scan waits until it is "
                           "done with the robot's previous one (up to %g s of wall time)%s", params.mapper_timeout,

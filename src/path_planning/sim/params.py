@@ -138,6 +138,24 @@ class SimParams:
         """Physics step, s."""
         return 1.0 / self.physics_rate
 
+    @property
+    def lockstep(self) -> bool:
+        """Whether the simulation holds for the robots' controllers (rtf 0 with a lockstep lag)."""
+        return self.rtf == 0 and self.lockstep_lag > 0
+
+    def ignored_waits(self) -> Tuple[str, ...]:
+        """What the start waits that are set but cannot apply are (one line each, for a warning): both
+        hold a simulation in lockstep, and ``await_mapper`` also needs the mapper wait."""
+        why = (f"rtf is {self.rtf:g}, not 0" if self.rtf != 0 else "lockstep_lag is 0") if not self.lockstep else ""
+        out = []
+        if self.await_controllers and why:
+            out.append(f"await_controllers ({', '.join(self.await_controllers)}) is ignored: {why}, so the "
+                       f"simulation does not hold for the planners' first commands")
+        if self.await_mapper and (why or self.mapper_timeout == 0):
+            out.append(f"await_mapper is ignored: {why or 'mapper_timeout is 0'}, so the first scans do not wait "
+                       f"for a mapper")
+        return tuple(out)
+
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> "SimParams":
         """Build from a flat mapping (the node's private rosparams). Unknown keys raise ParamError."""
