@@ -215,6 +215,9 @@ def _either(n: str, key: str, fallback: str = "") -> str:
     return f"$(eval str(arg('{key}_{n}')) or str(arg('{key}'))" + (f" or {fallback!r})" if fallback else ")")
 
 
+IN_LOCKSTEP = "float(arg('rtf')) == 0 and arg('lockstep')"   # roslaunch eval: the simulator runs in lockstep
+
+
 def launch_xml(fleet: Fleet, rviz_config: str = "") -> str:
     """The roslaunch file of the whole fleet: simulator, one state publisher and planner per robot,
     map server, optional rviz (``rviz_config``)."""
@@ -237,11 +240,11 @@ def launch_xml(fleet: Fleet, rviz_config: str = "") -> str:
           '      <param name="seed" value="$(arg seed_sim)"/>',
           '      <param name="odom_noise" value="$(arg odom_noise)"/>',
           '      <param name="lidar_noise" value="$(arg lidar_noise)"/>',
-          # the start waits only at rtf 0 in lockstep (the simulator warns of one set where it cannot apply)
-          '''      <param if="$(eval arg('await_mapper') != '' and float(arg('rtf')) == 0 and arg('lockstep'))" '''
+          # the start waits only in lockstep (the simulator warns of one set where it cannot apply)
+          f'''      <param if="$(eval arg('await_mapper') != '' and {IN_LOCKSTEP})" '''
           '''name="await_mapper" value="$(arg await_mapper)"/>''',
           '''      <param name="await_controllers" value="$(eval ' '.join([n for n in arg('await_controllers').split() '''
-          '''if n != 'none']) if float(arg('rtf')) == 0 and arg('lockstep') else '')"/>''',
+          f'''if n != 'none']) if {IN_LOCKSTEP} else '')"/>''',
           '      <param name="publish_map_tf" value="$(arg map_tf)"/>',
           '      <rosparam subst_value="true">',
           '        robots:']

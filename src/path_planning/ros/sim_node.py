@@ -166,7 +166,7 @@ class SimNode:
         self.lockstep = Lockstep(sim.robot_names, params.lockstep_lag) if params.lockstep else None
         # ... and each scan for the mapper to be done with the robot's previous one
         self.mapper_lock = (MapperLockstep(sim.robot_names, 1.0 / params.lidar_rate)
-                            if self.lockstep is not None and params.mapper_timeout > 0 else None)
+                            if params.mapper_lockstep else None)
         self.mapper_start = (MapperStart(self.mapper_lock, sim.robot_names, self._mapper_listens)
                              if self.mapper_lock is not None and params.await_mapper else None)
         # ... and, after the first odometry, every awaited planner's first command

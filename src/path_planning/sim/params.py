@@ -143,15 +143,20 @@ class SimParams:
         """Whether the simulation holds for the robots' controllers (rtf 0 with a lockstep lag)."""
         return self.rtf == 0 and self.lockstep_lag > 0
 
+    @property
+    def mapper_lockstep(self) -> bool:
+        """Whether, in lockstep, each scan also waits for a mapper reporting on /rX/scan_mapped."""
+        return self.lockstep and self.mapper_timeout > 0
+
     def ignored_waits(self) -> Tuple[str, ...]:
-        """What the start waits that are set but cannot apply are (one line each, for a warning): both
-        hold a simulation in lockstep, and ``await_mapper`` also needs the mapper wait."""
-        why = (f"rtf is {self.rtf:g}, not 0" if self.rtf != 0 else "lockstep_lag is 0") if not self.lockstep else ""
+        """The start waits that are set but cannot apply, one line each (for a warning): both need
+        lockstep, ``await_mapper`` the mapper's lockstep too."""
+        why = "" if self.lockstep else (f"rtf is {self.rtf:g}, not 0" if self.rtf != 0 else "lockstep_lag is 0")
         out = []
-        if self.await_controllers and why:
+        if self.await_controllers and not self.lockstep:
             out.append(f"await_controllers ({', '.join(self.await_controllers)}) is ignored: {why}, so the "
                        f"simulation does not hold for the planners' first commands")
-        if self.await_mapper and (why or self.mapper_timeout == 0):
+        if self.await_mapper and not self.mapper_lockstep:
             out.append(f"await_mapper is ignored: {why or 'mapper_timeout is 0'}, so the first scans do not wait "
                        f"for a mapper")
         return tuple(out)
