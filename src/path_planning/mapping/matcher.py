@@ -307,10 +307,11 @@ class CorrelativeMatcher:
     @staticmethod
     def _constraint(normals: np.ndarray) -> float:
         """How well end points on surfaces with these normals (rad) constrain a position in its
-        weakest direction: the smallest eigenvalue of the mean n·nᵀ."""
+        weakest direction: the smallest eigenvalue of the mean n·nᵀ (≥ 0: it is positive
+        semi-definite; along one wall the solver gives a rounding error either side of 0)."""
         c, s = np.cos(normals), np.sin(normals)
         info = np.array([[c @ c, c @ s], [c @ s, s @ s]]) / max(normals.size, 1)
-        return float(np.linalg.eigvalsh(info)[0])
+        return max(float(np.linalg.eigvalsh(info)[0]), 0.0)
 
     def _refine(self, win: "_Window", guess, weight: float, best) -> Tuple[float, float, float]:
         """Bilinear scoring (weighted, plus the motion prior) around the coarse ``best``."""
