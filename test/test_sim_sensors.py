@@ -11,10 +11,11 @@ import rostest
 from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PointStamped
 from nav_msgs.msg import Odometry
-from sensor_msgs.msg import LaserScan
+from sensor_msgs.msg import Imu, LaserScan
 
 from path_planning.srv import AddBox
 
+from path_planning.geometry import quaternion_to_yaw, wrap_angle
 from sim_test_utils import Driver, Latest, sim_sleep, wait_for_clock, xy_yaw
 
 WALL_FACE_X = 2.0  # test/worlds/one_wall.world
@@ -87,6 +88,35 @@ class SimSensorsTest(unittest.TestCase):
         self.assertIn("wall:Wall_face_x2", r2["touching"])
         self.assertEqual(status["r2"].level, 1)
         self.assertEqual({kv.key: kv.value for kv in status["r1"].values}["count"], "0")
+
+    def test_z_imu_heading_follows_the_turn(self):
+        """Last (it turns r1): /r1/imu in r1/imu_link, no accelerometer (REP 145's -1), its heading
+        the true yaw through a turn of a radian and back, its rate the turn's, within the
+        TurtleBot3 model's gyro noise."""
+        imu, truth = Latest("/r1/imu", Imu), Latest("/r1/ground_truth", Odometry)
+        imu.wait()
+        truth.wait()
+        self.assertEqual(imu.msg.header.frame_id, "r1/imu_link")
+        self.assertEqual(imu.msg.linear_acceleration_covariance[0], -1.0)
+
+        def heading_error():
+            q = imu.msg.orientation
+            return abs(wrap_angle(quaternion_to_yaw(q.x, q.y, q.z, q.w) - xy_yaw(truth.msg)[2]))
+
+        start = heading_error()
+        driver = Driver("r1")
+        end, rates, errors = rospy.get_time() + 1.0, [], []
+        while rospy.get_time() < end:
+            driver.send(0.0, 1.0)
+            sim_sleep(0.05)
+            rates.append(imu.msg.angular_velocity.z)
+            errors.append(heading_error())
+        driver.drive(0.0, -1.0, 1.0)
+        sim_sleep(0.5)
+        self.assertGreater(max(rates), 0.8)
+        # the ground truth and the IMU sample come with one odometry tick, read a moment apart here
+        self.assertLess(max(start, heading_error()), math.radians(0.2))
+        self.assertLess(sorted(errors)[len(errors) // 2], math.radians(3.0))
 
 
 if __name__ == "__main__":

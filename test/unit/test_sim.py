@@ -270,3 +270,27 @@ def test_urdf_with_another_moving_joint_is_refused(root, tmp_path):
     bad.write_text(text.replace('<joint name="scan_joint" type="fixed">', '<joint name="scan_joint" type="revolute">'))
     with pytest.raises(SimError, match="scan_joint.*base_scan"):
         read_frames(str(bad))
+
+
+def test_the_gyro_heading_follows_the_turn_with_gazebo_noise_and_a_bias_drift_when_asked():
+    """Noise-free, the gyro's heading is the true yaw unwrapped (it does not jump at ±π); with the
+    TurtleBot3 model's noise it stays within a few hundredths of a degree over a turn; a bias makes
+    it drift by bias·t, whose sign the seed draws."""
+    def turn(**kw):
+        with make([RobotSpec("r1", -1.0, 0.0, 3.0)], **kw) as sim:
+            heading, yaws = None, []
+            for _ in range(int(round(2 * math.pi / sim.period))):
+                state = sim.step({"r1": (0.0, 1.0)})
+                if state.odom_tick:
+                    heading = state.robot("r1").imu.heading
+                    yaws.append(sim.truth("r1").pose.yaw)
+            return heading, np.unwrap([3.0] + yaws)[-1], sim.time
+
+    exact, true, _ = turn(gyro_noise=0.0, gyro_bias=0.0, gyro_bias_std=0.0)
+    assert true > 3.0 + 5.0 and exact == pytest.approx(true, abs=1e-9)   # past +π and on: unwrapped
+    noisy, true_n, _ = turn()
+    assert noisy == pytest.approx(true_n, abs=math.radians(0.05))
+    drifts = {round((turn(gyro_noise=0.0, gyro_bias=0.01, gyro_bias_std=0.0, seed=s)[0] - true) / 0.01)
+              for s in range(4)}
+    t = turn(gyro_noise=0.0, gyro_bias=0.0, gyro_bias_std=0.0)[2]
+    assert drifts == {round(t), -round(t)}   # ±bias·t, both signs among the seeds

@@ -2,7 +2,9 @@
 
 Publishes what a TurtleBot3 in Gazebo gives, per robot ``rX``: ``/rX/odom`` (wheel odometry,
 ``rX/odom → rX/base_footprint``), ``/rX/scan`` (frame ``rX/base_scan``), ``/rX/joint_states``
-(the wheels), ``/rX/ground_truth`` (in ``map``) and tf ``rX/odom → rX/base_footprint``; plus
+(the wheels), ``/rX/imu`` (frame ``rX/imu_link``: the gyro's rate about z and the heading integrated
+from it, with the TurtleBot3 Gazebo model's gyro noise; no accelerometer, published at the odometry
+rate while something listens), ``/rX/ground_truth`` (in ``map``) and tf ``rX/odom → rX/base_footprint``; plus
 ``/clock`` and ``map → rX/odom`` (unless ``~publish_map_tf`` is false, when a localization node
 such as the mapper publishes it). It also publishes what robot_state_publisher would from the URDF
 (which stays on the parameter server as ``/rX/robot_description`` for rviz): the fixed joints
@@ -36,7 +38,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PointStamped, PoseWithCovarianceStamped, TransformStamped, Twist
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import JointState, LaserScan
+from sensor_msgs.msg import Imu, JointState, LaserScan
 from std_msgs.msg import Header, String
 from std_srvs.srv import Empty, EmptyResponse
 from tf2_msgs.msg import TFMessage
@@ -108,6 +110,12 @@ class _RobotIO:
         self.truth_pub = publisher(f"/{name}/ground_truth", Odometry, None if sync else 10)
         self.joints_pub = publisher(f"/{name}/joint_states", JointState, None if sync else 10)
         self.scan_pub = publisher(f"/{name}/scan", LaserScan, None if sync else 5)
+        self.imu_pub = publisher(f"/{name}/imu", Imu, None if sync else 10)
+        self.imu = Imu()
+        self.imu.header.frame_id = f"{name}/imu_link"
+        self.imu.orientation_covariance = [0.0] * 8 + [(params.gyro_bias + params.gyro_noise) ** 2]
+        self.imu.angular_velocity_covariance = [0.0] * 8 + [params.gyro_noise ** 2]
+        self.imu.linear_acceleration_covariance = [-1.0] + [0.0] * 8   # REP 145: not provided
         self.odom = Odometry()
         self.odom.header.frame_id = self.odom_frame
         self.odom.child_frame_id = self.base_frame
@@ -473,6 +481,12 @@ class SimNode:
         j.position = list(o.wheel_angles)
         j.velocity = list(o.wheel_speeds)
         io.joints_pub.publish(j)
+        if io.imu_pub.get_num_connections():   # built only for a listener (the mapper): 8 robots at 30 Hz
+            m = io.imu
+            m.header.stamp = stamp
+            set_yaw(m.orientation, r.imu.heading)
+            m.angular_velocity.z = r.imu.rate
+            io.imu_pub.publish(m)
         tf = io.tf_odom
         tf.header.stamp = stamp
         tf.transform.translation.x, tf.transform.translation.y = o.pose.x, o.pose.y

@@ -72,6 +72,10 @@ class SimParams:
     lidar_range_max: float = 3.5          # m; nothing within range reads inf
     lidar_noise: float = 0.0              # m, std of Gaussian noise on each hit
     odom_noise: float = 0.0               # std of the relative error of each wheel increment (slip)
+    gyro_noise: float = 2e-4              # rad/s, std of the IMU gyro's white noise per sample (odom_rate) ...
+    gyro_bias: float = 7.5e-6             # rad/s, ... its constant bias, drawn once with a random sign ...
+    gyro_bias_std: float = 8e-7           # rad/s, ... from N(gyro_bias, gyro_bias_std): the TurtleBot3
+                                          #   Gazebo model's IMU noise (turtlebot3_burger.gazebo.xacro)
     max_linear: float = 0.22              # m/s, the Burger's limit; commands are saturated to it
     max_angular: float = 2.84             # rad/s
     cmd_timeout: float = 0.5              # s of sim time without a command before the robot stops
@@ -99,8 +103,8 @@ class SimParams:
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0):
                 raise ParamError(f"parameter '{name}' must be a positive number, got {v!r}")
-        for name in ("rtf", "lidar_noise", "odom_noise", "wheel_friction", "lockstep_lag", "mapper_timeout",
-                     "controllers_timeout"):
+        for name in ("rtf", "lidar_noise", "odom_noise", "gyro_noise", "gyro_bias", "gyro_bias_std", "wheel_friction",
+                     "lockstep_lag", "mapper_timeout", "controllers_timeout"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v >= 0):
                 raise ParamError(f"parameter '{name}' must be a number >= 0, got {v!r}")

@@ -266,3 +266,32 @@ class WheelOdometry:
         self.y += chord * math.sin(mid)
         self.yaw = wrap_angle(self.yaw + dth)
         return self.pose
+
+
+class Gyro:
+    """The TurtleBot3's rate gyro about z, integrated into a heading (as its firmware and an IMU
+    filter without a magnetometer do): each sample's rate is the true turn since the last one, plus
+    a constant bias and white noise, Gazebo's IMU noise model (``GaussianNoiseModel``: a bias drawn
+    once from N(``bias``, ``bias_std``) with a random sign, then N(0, ``noise``) per sample)."""
+
+    def __init__(self, yaw: float, noise: float = 0.0, bias: float = 0.0, bias_std: float = 0.0,
+                 rng: Optional[np.random.Generator] = None):
+        self.rng = rng if rng is not None else np.random.default_rng(0)
+        self.noise = noise
+        b = self.rng.normal(bias, bias_std) if bias_std > 0 else bias
+        self.bias = -b if self.rng.uniform() < 0.5 else b
+        self.reset(yaw)
+
+    def reset(self, yaw: float) -> None:
+        self.heading = self.last_true = yaw
+        self.rate = 0.0
+
+    def update(self, true_yaw: float, dt: float) -> float:
+        """The heading after ``dt`` s in which the robot turned to ``true_yaw`` (rad)."""
+        if dt > 0:
+            self.rate = (wrap_angle(true_yaw - self.last_true) / dt + self.bias
+                         + (self.rng.normal(0.0, self.noise) if self.noise > 0 else 0.0))
+            self.heading += self.rate * dt
+        self.last_true = true_yaw
+        return self.heading
+

@@ -27,7 +27,7 @@ from path_planning.geometry import wrap_angle
 from path_planning.sim.lidar import LidarModel
 from path_planning.errors import SimError, SpawnError
 from path_planning.sim.params import RobotSpec, SimParams
-from path_planning.sim.robot import (LEFT_JOINT, RIGHT_JOINT, Pose2D, RobotGeometry, WheelOdometry,
+from path_planning.sim.robot import (LEFT_JOINT, RIGHT_JOINT, Gyro, Pose2D, RobotGeometry, WheelOdometry,
                                      read_geometry, urdf_for_pybullet)
 from path_planning.footprint import Solid
 from path_planning.sdf import pose_matrix
@@ -75,10 +75,20 @@ class TruthSample:
 
 
 @dataclass(frozen=True)
+class ImuSample:
+    """The gyro about z: its rate (rad/s) and the heading integrated from it (rad, not wrapped; the
+    spawn yaw at the start, drifting with the gyro's bias and noise)."""
+
+    heading: float
+    rate: float
+
+
+@dataclass(frozen=True)
 class RobotState:
     name: str
     odom: Optional[OdomSample] = None       # set on odometry ticks
     truth: Optional[TruthSample] = None     # set on odometry ticks
+    imu: Optional[ImuSample] = None         # set on odometry ticks
     scan: Optional[np.ndarray] = None       # ranges (m) on lidar ticks
     contacts: FrozenSet[Contact] = frozenset()   # touching now
     new_contacts: FrozenSet[Contact] = frozenset()  # began this step
@@ -107,6 +117,7 @@ class _Robot:
     body: int
     joints: Tuple[int, int]
     odom: WheelOdometry
+    gyro: Gyro
     spawn: Pose2D
     inertial: Tuple[tuple, tuple] = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))  # base COM in the link frame
     command: Tuple[float, float] = (0.0, 0.0)
@@ -116,6 +127,7 @@ class _Robot:
     contacts: FrozenSet[Contact] = frozenset()
     contact_count: int = 0
     last_odom: Optional[OdomSample] = None
+    gyro_time: float = 0.0                  # s of sim time of the gyro's last sample
     last_scan: Optional[np.ndarray] = None
     inertial_inv: Tuple[tuple, tuple] = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))  # link frame in the COM frame
     joint_list: Sequence[int] = ()  # the wheel joints as pybullet takes them
@@ -248,8 +260,11 @@ class Simulator:
         spawn = Pose2D(spec.x, spec.y, wrap_angle(spec.yaw))
         odom = WheelOdometry(self.geometry, spawn, (0.0, 0.0), params.odom_noise,
                              np.random.default_rng([params.seed, 2, i]))
+        gyro = Gyro(spawn.yaw, params.gyro_noise, params.gyro_bias, params.gyro_bias_std,
+                    np.random.default_rng([params.seed, 3, i]))
         info = pb.getDynamicsInfo(body, -1, physicsClientId=c)
-        robot = _Robot(spec=spec, body=body, joints=joints, odom=odom, spawn=spawn, inertial=(info[3], info[4]),
+        robot = _Robot(spec=spec, body=body, joints=joints, odom=odom, gyro=gyro, spawn=spawn,
+                       inertial=(info[3], info[4]),
                        inertial_inv=pb.invertTransform(info[3], info[4]), joint_list=list(joints))
         self._robots.append(robot)
         self._by_name[spec.name] = robot
@@ -434,10 +449,12 @@ class Simulator:
         states = []
         for i, r in enumerate(self._robots):
             if odom_tick or scans is not None or new[i]:
-                odom = truth = None
+                odom = truth = imu = None
                 if odom_tick:
                     odom, truth = self._sample(r)
-                states.append(RobotState(name=r.spec.name, odom=odom, truth=truth,
+                    imu = ImuSample(r.gyro.update(truth.pose.yaw, t - r.gyro_time), r.gyro.rate)
+                    r.gyro_time = t
+                states.append(RobotState(name=r.spec.name, odom=odom, truth=truth, imu=imu,
                                          scan=None if scans is None else scans[i], contacts=r.contacts,
                                          new_contacts=new[i], contact_count=r.contact_count, command=r.command))
                 continue
@@ -553,6 +570,7 @@ class Simulator:
             raise
         angles = tuple(pb.getJointState(r.body, j, physicsClientId=c)[0] for j in r.joints)
         r.odom.reset(pose, angles)
+        r.gyro.reset(pose.yaw)
         r.command, r.command_time = (0.0, 0.0), -math.inf
         r.applied, r.applied_command = (math.nan, math.nan), None
         self._drive(r, 0.0, 0.0)
@@ -573,6 +591,7 @@ class Simulator:
         for r in self._robots:
             angles = tuple(pb.getJointState(r.body, j, physicsClientId=self._cid)[0] for j in r.joints)
             r.odom.reset(r.spawn, angles)
+            r.gyro.reset(r.spawn.yaw)
             r.command, r.command_time = (0.0, 0.0), -math.inf
             r.contacts, r.contact_count = frozenset(), 0
             r.applied, r.applied_command = (math.nan, math.nan), None
