@@ -84,8 +84,8 @@ def run(name, wfile, spawns, region, robots, noise, port, out_prefix, max_time, 
     t0 = time.time()
     launch = subprocess.Popen(args, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     bag = None
-    if record:   # what the mapper sees (scans, odometry) and the truth, for bench/mapping_replay.py
-        topics = [f"/{r}/{t}" for r in robots for t in ("scan", "odom", "ground_truth")]
+    if record:   # what the mapper sees (scans, odometry, gyro) and the truth, for bench/mapping_replay.py
+        topics = [f"/{r}/{t}" for r in robots for t in ("scan", "odom", "imu", "ground_truth")]
         bag = subprocess.Popen(["rosbag", "record", "-O", mapname + ".bag", "--tcpnodelay"] + topics,
                                env=dict(env, ROS_MASTER_URI=f"http://localhost:{port}"),
                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)

@@ -6,11 +6,17 @@ pose and heading errors against the recorded ground truth. The same scans give t
 mapper change is measured on the failing trajectory in seconds, not by a new closed-loop run.
 
     python3 bench/mapping_replay.py BAG [--world mundo] [--png out.png] [--no-correct] [--trace 10]
+                                        [--no-imu | --gyro-bias 1.7e-4]
+
+Each scan's gyro heading is the bag's ``/rX/imu`` at its stamp (none in bags recorded before the
+simulator had a gyro); ``--gyro-bias`` replaces it with a gyro made from the recorded truth with that
+bias (rad/s), to see what a worse gyro than the TurtleBot3 model's does on the same trajectory.
 
 Needs ``source env.sh`` (rosbag). The trajectory is the recorded one: a closed-loop run with the
 changed mapper may drive elsewhere, so confirm with ``bench/exploration.py``.
 """
 import argparse
+import dataclasses
 import os
 import sys
 
@@ -27,7 +33,7 @@ from path_planning.mapping.mapper import MapperConfig  # noqa: E402
 from path_planning.mapping.metrics import map_quality  # noqa: E402
 from path_planning.mapping.offline import RecordedScan, replay  # noqa: E402
 from path_planning.sim import SimParams, resolve_paths  # noqa: E402
-from path_planning.sim.robot import read_geometry  # noqa: E402
+from path_planning.sim.robot import Gyro, read_geometry  # noqa: E402
 from path_planning.world import load_world  # noqa: E402
 
 
@@ -56,20 +62,48 @@ def _at(track, stamp, gap=0.2):
             wrap_angle(float(a[2] + f * wrap_angle(b[2] - a[2]))))
 
 
+def _headings(msgs):
+    """(stamps, (n, 3)) of Imu messages: zeros and the heading, unwrapped, where _at reads a pose's yaw."""
+    msgs = sorted(msgs, key=lambda m: m.header.stamp.to_sec())
+    t = np.array([m.header.stamp.to_sec() for m in msgs])
+    yaw = np.unwrap([quaternion_to_yaw(m.orientation.x, m.orientation.y, m.orientation.z, m.orientation.w)
+                     for m in msgs])
+    return t, np.column_stack([np.zeros_like(yaw), np.zeros_like(yaw), yaw])
+
+
+def with_gyro(scans, bias, seed=0):
+    """The scans with headings from a gyro made from their recorded truth: the simulator's
+    :class:`Gyro`, the TurtleBot3 model's noise and this constant ``bias`` (rad/s, its sign drawn)."""
+    gyros, last, out = {}, {}, []
+    for s in sorted(scans, key=lambda s: s.stamp):
+        if s.truth is None:
+            out.append(dataclasses.replace(s, heading=None))
+            continue
+        if s.robot not in gyros:
+            p = SimParams()
+            gyros[s.robot] = Gyro(s.truth[2], p.gyro_noise, bias, 0.0, np.random.default_rng([seed, len(gyros)]))
+            last[s.robot] = s.stamp
+        heading = gyros[s.robot].update(s.truth[2], s.stamp - last[s.robot])
+        last[s.robot] = s.stamp
+        out.append(dataclasses.replace(s, heading=heading))
+    return out
+
+
 def read_bag(path):
     """The bag's scans as :class:`RecordedScan` (those without odometry around their stamp left out, as
     the mapper node skips a scan without a transform)."""
     import rosbag
 
-    odom, truth, scans = {}, {}, []
+    odom, truth, imu, scans = {}, {}, {}, []
     with rosbag.Bag(path) as bag:
         for topic, msg, _ in bag.read_messages():
             robot, kind = topic.strip("/").split("/", 1)
-            {"odom": odom, "ground_truth": truth}.get(kind, {}).setdefault(robot, []).append(msg)
+            {"odom": odom, "ground_truth": truth, "imu": imu}.get(kind, {}).setdefault(robot, []).append(msg)
             if kind == "scan":
                 scans.append((robot, msg))
     odom = {r: _poses(m) for r, m in odom.items()}
     truth = {r: _poses(m) for r, m in truth.items()}
+    imu = {r: _headings(m) for r, m in imu.items()}
     out, skipped = [], 0
     for robot, m in scans:
         stamp = m.header.stamp.to_sec()
@@ -78,8 +112,10 @@ def read_bag(path):
             skipped += 1
             continue
         r = np.asarray(m.ranges, dtype=float)
+        heading = _at(imu[robot], stamp) if robot in imu else None
         out.append(RecordedScan(robot, stamp, pose, r, m.angle_min + m.angle_increment * np.arange(r.size),
-                                m.range_min, m.range_max, _at(truth.get(robot, (np.zeros(0), None)), stamp)))
+                                m.range_min, m.range_max, _at(truth.get(robot, (np.zeros(0), None)), stamp),
+                                None if heading is None else heading[2]))
     if skipped:
         print(f"{path}: {skipped} scans without odometry around their stamp left out")
     return out
@@ -115,6 +151,9 @@ def main():
                         "before and after, and every S s per robot its error, state and last match")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="a MapperConfig field (matcher.KEY: a MatcherConfig one), e.g. --set relocalize=false")
+    p.add_argument("--no-imu", action="store_true", help="leave the bag's gyro out: headings from the wheels alone")
+    p.add_argument("--gyro-bias", type=float, default=None, metavar="RAD_S",
+                   help="headings from a gyro made from the recorded truth with this bias, in place of the bag's")
     a = p.parse_args()
     wfile, spawns, region = worlds()[a.world]
     world = load_world(wfile)
@@ -124,6 +163,10 @@ def main():
           f"{'|yaw| max':>9} {'ms/scan':>8}")
     for path in a.bags:
         scans = read_bag(path)
+        if a.no_imu:
+            scans = [dataclasses.replace(s, heading=None) for s in scans]
+        elif a.gyro_bias is not None:
+            scans = with_gyro(scans, a.gyro_bias)
         run = replay(scans, cfg, offset, trace=print if a.trace > 0 else None, trace_every=a.trace or 10.0)
         grid = run.mapper.grid.to_grid()
         robots = sorted(run.mapper.robots)

@@ -18,6 +18,7 @@
   <arg name="correct" default="$(eval not ground_truth)" doc="scan-to-map pose correction (false: insert scans at the raw odometry pose)"/>
   <arg name="relocalize" default="true" doc="a robot without a trusted scan match is lost: its scans go in provisionally until the mapper relocalizes it against the map (false: every scan is mapped at its matched pose)"/>
   <arg name="odom_noise" default="0.0" doc="simulator odometry noise: std of the relative error of each wheel increment, e.g. 0.05"/>
+  <arg name="imu" default="true" doc="the mapper turns its predictions by each robot's gyro (/rX/imu) instead of its wheels (false: by the wheels, as without an IMU)"/>
   <arg name="rtf" default="1.0" doc="simulator real-time factor; 0 = as fast as possible, in lockstep with the planners"/>
   <arg name="seed" default="0" doc="simulator noise seed"/>
   <arg name="map_update_interval" default="2.0" doc="s of sim time between /map publications"/>
@@ -48,6 +49,7 @@
     <rosparam if="$(eval robots != '')" param="robots" subst_value="true">$(arg robots)</rosparam>
     <param name="correct" value="$(arg correct)"/>
     <param name="relocalize" value="$(arg relocalize)"/>
+    <param name="use_imu" value="$(arg imu)"/>
     <param name="publish_tf" value="$(arg publish_tf)"/>
     <param name="pose_frame" value="$(eval 'map' if ground_truth else 'odom')"/>
     <param name="missing_data_ray_length" value="$(eval arg('missing_ray_length') if arg('frontiers') else 0.0)"/>

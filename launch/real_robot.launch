@@ -1,7 +1,7 @@
 <launch>
   <!-- The planner node for a real TurtleBot3 (no simulator): the robot's own drivers publish
-       /ROBOT/odom, /ROBOT/scan and tf ROBOT/odom -> ROBOT/base_footprint (turtlebot3_bringup with
-       multi_robot_name:=ROBOT), localization comes from outside the planner:
+       /ROBOT/odom, /ROBOT/scan, /ROBOT/imu and tf ROBOT/odom -> ROBOT/base_footprint (turtlebot3_bringup
+       with multi_robot_name:=ROBOT), localization comes from outside the planner:
        map:=FILE.yaml  - this map is served on /map and something else publishes map -> ROBOT/odom
                          (amcl where installed, or any localizer);
        map:=""         - the package's mapper maps with the robot's laser and localizes it

@@ -314,3 +314,43 @@ def test_parse_routes_errors_name_the_robot_and_waypoint():
         parse_routes({"r2": []})
     with pytest.raises(ParamError, match="mapping"):
         parse_routes([[0, 1]])
+
+
+def test_a_gyro_heading_keeps_the_map_straight_where_the_wheels_heading_drifts():
+    """A robot drives from one wall, across 1.2 m where its laser sees nothing, to another wall,
+    its wheels' heading drifting 1° per 0.1 m step (slip) on the way, where no scan can correct it:
+    on the wheels alone it maps the far wall turned and keeps the heading error; with the gyro's
+    heading it maps both walls straight."""
+    world = World(boxes=(Box("west", -4.5, 1.0, 3.0, 0.15), Box("east", 6.5, 1.0, 3.0, 0.15)))
+    spec = GridSpec(resolution=0.05, origin=(-7.0, -3.0), width=280, height=120)
+    results = {}
+    for gyro in (False, True):
+        mapper = MultiRobotMapper(MapperConfig(grid=spec))
+        mapper.add_robot("a")
+        odom = (-4.0, 0.0, 0.0)
+        for k in range(90):
+            true = (-4.0 + 0.1 * k, 0.0, 0.0)
+            if k:   # the true step, turned by the wheels' slip
+                odom = compose(odom, (0.1, 0.0, math.radians(1.0)))
+            mapper.add_scan("a", odom, scan(world, true), ANGLES, R_MIN, R_MAX, heading=0.0 if gyro else None)
+        results[gyro] = (mapper.robots["a"].pose, map_quality(mapper.grid.to_grid(), world))
+    (wheels, q_wheels), (fused, q_fused) = results[False], results[True]
+    assert abs(fused[2]) < math.radians(0.5) and math.hypot(fused[0] - 4.9, fused[1]) < 0.1, fused
+    assert abs(wheels[2]) > math.radians(3.0), wheels
+    assert q_fused.f1 > q_wheels.f1 + 0.1, (q_fused, q_wheels)
+
+
+def test_headings_unwrap_interpolate_and_say_where_they_have_none():
+    from path_planning.mapping.headings import GAP, Headings
+
+    h = Headings()
+    assert h.at(1.0) is None and not h.covers(0.0)
+    for k, yaw in enumerate([3.0, -3.1, -2.9]):           # through +π: +3.0 → +3.18 → +3.38
+        h.add(0.1 * k, yaw)
+    assert h.at(0.1) == pytest.approx(2 * math.pi - 3.1)
+    assert h.at(0.15) == pytest.approx(0.5 * (2 * math.pi - 3.1) + 0.5 * (2 * math.pi - 2.9))
+    assert h.covers(0.2) and not h.covers(0.25) and h.at(0.25) is None and h.at(-0.01) is None
+    h.add(0.15, 0.0)                                      # out of order: ignored
+    assert h.count == 3
+    h.add(0.2 + 2 * GAP, -2.9)
+    assert h.at(0.2 + GAP) is None                        # a gap in the samples: no heading there

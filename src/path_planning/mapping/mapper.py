@@ -20,6 +20,12 @@ knew after a long loop the drift is past a metre); an unambiguous result (its en
 facing their way, not on the far faces of thin walls, and constraining every direction, not along
 one wall) takes the provisional walls out of the map and puts the provisional scans' hits back in,
 the correction spread over them where the drift grew. Both are logged as warnings. ROS-free.
+
+A robot with a gyro (a TurtleBot3's IMU) gives each scan its ``heading`` too: the yaw the gyro
+integrated, in any fixed frame. The prediction then turns by the gyro's change of heading since the
+last scan and takes only the translation from the wheels, whose heading is what drifts (a wheel's
+slip turns the odometry; a gyro's bias turns it by a few hundredths of a degree a minute), as
+Cartographer's TurtleBot3 configuration (``use_imu_data``) and the robot's own firmware do.
 """
 from __future__ import annotations
 
@@ -80,6 +86,7 @@ class RobotTrack:
     scan_offset: Pose                       # scanner pose on the base (base_footprint → base_scan)
     map_to_odom: Pose = (0.0, 0.0, 0.0)
     last_odom: Optional[Pose] = None
+    last_heading: Optional[float] = None    # the gyro's yaw at the last scan (None: no gyro)
     pose: Optional[Pose] = None             # corrected base pose in the map
     scans: int = 0
     accepted: int = 0
@@ -113,34 +120,47 @@ class MultiRobotMapper:
         self.robots[name] = track
         return track
 
-    def predict(self, name: str, odom_pose: Sequence[float]) -> Pose:
-        """The base pose in the map predicted from odometry alone (last correction + increment)."""
+    def predict(self, name: str, odom_pose: Sequence[float], heading: Optional[float] = None) -> Pose:
+        """The base pose in the map predicted from odometry (last correction + increment); with the
+        gyro's ``heading``, turned by the gyro's change of heading since the last scan instead of the
+        wheels'."""
         t = self._track(name)
         odom_pose = tuple(float(v) for v in odom_pose)
         if t.pose is None or t.last_odom is None:
             return compose(t.map_to_odom, odom_pose)
-        return compose(t.pose, compose(inverse(t.last_odom), odom_pose))
+        return compose(t.pose, self._step(t, odom_pose, heading))
+
+    @staticmethod
+    def _step(t: RobotTrack, odom_pose: Pose, heading: Optional[float]) -> Pose:
+        """The motion since the last scan in the last scan's base frame: the wheels' translation,
+        and the gyro's turn when there is one."""
+        dx, dy, dyaw = compose(inverse(t.last_odom), odom_pose)
+        if heading is not None and t.last_heading is not None:
+            dyaw = wrap_angle(heading - t.last_heading)
+        return dx, dy, dyaw
 
     def add_scan(self, name: str, odom_pose: Sequence[float], ranges: np.ndarray, angles: np.ndarray,
-                 range_min: float, range_max: float) -> Pose:
-        """Correct, then insert a scan taken at base pose ``odom_pose`` (in ``name``'s odom frame).
+                 range_min: float, range_max: float, heading: Optional[float] = None) -> Pose:
+        """Correct, then insert a scan taken at base pose ``odom_pose`` (in ``name``'s odom frame),
+        ``heading`` the gyro's yaw then (None: no gyro).
 
         Returns the corrected base pose in the map.
         """
         t = self._track(name)
         cfg = self.config
         odom_pose = tuple(float(v) for v in odom_pose)
+        heading = None if heading is None else float(heading)
         ranges = np.asarray(ranges, dtype=float).copy()
         angles = np.asarray(angles, dtype=float)
-        guess = self.predict(name, odom_pose)
+        guess = self.predict(name, odom_pose, heading)
         ranges = self._drop_other_robots(name, guess, ranges, angles)
         pose = guess
         scan = (ranges, angles, range_min, range_max)
         if cfg.correct and t.scans >= cfg.min_scans_before_matching:
-            step = compose(inverse(t.last_odom), odom_pose)
+            step = self._step(t, odom_pose, heading)
             dist = float(np.hypot(step[0], step[1]))
-            result = self.matcher.match(self.grid, guess, *scan, t.scan_offset,
-                                        motion=(dist, abs(step[2])))
+            result = self.matcher.match(self.grid, guess, *scan, t.scan_offset, motion=(dist, abs(step[2])),
+                                        gyro=heading is not None and t.last_heading is not None)
             t.last_match = result
             if result:
                 pose = result.pose
@@ -159,7 +179,7 @@ class MultiRobotMapper:
                 self.warn(f"mapper: {t.name} lost for {t.lost_distance:.1f} m without relocalizing: its "
                           f"{len(t.lost_log)} provisional scans stay in the map as they were matched")
                 self._found(t)
-        t.pose, t.last_odom = pose, odom_pose
+        t.pose, t.last_odom, t.last_heading = pose, odom_pose, heading
         t.map_to_odom = compose(pose, inverse(odom_pose))
         t.scans += 1
         return pose

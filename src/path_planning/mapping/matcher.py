@@ -40,6 +40,9 @@ class MatcherConfig:
     prior_yaw: float = 0.01          # rad, std of the prior on the heading offset at rest
     prior_yaw_per_rad: float = 0.1   # its growth per rad turned since the last scan
     prior_yaw_per_m: float = 0.05    # rad, its growth per m travelled since the last scan
+    prior_yaw_gyro: float = 0.005    # rad, the heading prior's std when a gyro measured the turn (its
+                                     # drift between scans is far below this: what is left is the
+                                     # matcher's own heading error, which it keeps from growing)
     max_points: int = 180            # beams used (evenly subsampled)
     effective_points: float = 30.0   # a scan's readings are correlated: weigh it as this many
                                      # independent ones against the prior
@@ -66,7 +69,7 @@ class MatcherConfig:
                                       # 0 along one wall, 0.5 at a square corner)
 
     def __post_init__(self):
-        for name in ("search_xy", "search_yaw", "coarse_yaw_step", "sigma", "prior_xy", "prior_yaw"):
+        for name in ("search_xy", "search_yaw", "coarse_yaw_step", "sigma", "prior_xy", "prior_yaw", "prior_yaw_gyro"):
             if not getattr(self, name) > 0:
                 raise ParamError(f"matcher parameter '{name}' must be > 0, got {getattr(self, name)!r}")
         for name in ("prior_xy_per_m", "prior_yaw_per_rad", "prior_yaw_per_m"):
@@ -86,11 +89,13 @@ class MatcherConfig:
             if not getattr(self, name) > 0:
                 raise ParamError(f"matcher parameter '{name}' must be > 0, got {getattr(self, name)!r}")
 
-    def prior_widths(self, motion: Sequence[float]) -> Tuple[float, float]:
-        """Prior stds (m, rad) after moving ``motion`` = (distance m, |turn| rad) since the last scan."""
+    def prior_widths(self, motion: Sequence[float], gyro: bool = False) -> Tuple[float, float]:
+        """Prior stds (m, rad) after moving ``motion`` = (distance m, |turn| rad) since the last scan;
+        with ``gyro`` the turn was measured by a gyro, not by the wheels."""
         dist, turn = abs(float(motion[0])), abs(float(motion[1]))
-        return (self.prior_xy + self.prior_xy_per_m * dist,
-                self.prior_yaw + self.prior_yaw_per_rad * turn + self.prior_yaw_per_m * dist)
+        yaw = (self.prior_yaw_gyro if gyro else
+               self.prior_yaw + self.prior_yaw_per_rad * turn + self.prior_yaw_per_m * dist)
+        return self.prior_xy + self.prior_xy_per_m * dist, yaw
 
 
 @dataclass(frozen=True)
@@ -157,9 +162,10 @@ class CorrelativeMatcher:
     def match(self, grid: LogOddsGrid, guess: Sequence[float], ranges: np.ndarray, angles: np.ndarray,
               range_min: float, range_max: float,
               scan_offset: Sequence[float] = (0.0, 0.0, 0.0),
-              motion: Sequence[float] = (0.0, 0.0)) -> MatchResult:
+              motion: Sequence[float] = (0.0, 0.0), gyro: bool = False) -> MatchResult:
         """Correct the base pose ``guess`` (x, y, yaw); the scanner sits at ``scan_offset`` on the base;
-        ``motion`` (m, rad) is the odometry's distance and turn since the last scan (the prior's width).
+        ``motion`` (m, rad) is the odometry's distance and turn since the last scan (the prior's width;
+        ``gyro``: the turn is a gyro's).
 
         End points → likelihood window around them → coarse search (every heading, integer cell
         shifts) → bilinear refinement → accepted if enough end points lie near the map."""
@@ -170,7 +176,7 @@ class CorrelativeMatcher:
         if n < cfg.min_points:
             return MatchResult(guess, False, 0.0, n)
         sector = direction_bin(guess[2] + scan_offset[2] + beam)  # the window changes the heading by < one sector
-        win = self._window(grid, guess, px, py, sector, cfg.prior_widths(motion))
+        win = self._window(grid, guess, px, py, sector, cfg.prior_widths(motion, gyro))
         if win is None:
             return MatchResult(guess, False, 0.0, n)
         weight = cfg.effective_points / n

@@ -42,9 +42,10 @@ def map_world(sim_params, mapper_config: MapperConfig = MapperConfig(),
               routes: Mapping[str, Sequence[Tuple[float, float]]] = DEFAULT_ROUTES,
               pose_source: str = "odom", max_time: float = 600.0,
               growth: Optional[GrowthMonitor] = None,
-              follower: FollowerConfig = FollowerConfig()) -> MappingRun:
+              follower: FollowerConfig = FollowerConfig(), gyro: bool = False) -> MappingRun:
     """Drive every robot of ``sim_params`` along its route while mapping; stop when all routes are
-    done, the map stops growing (if ``growth``), or after ``max_time`` s of simulated time."""
+    done, the map stops growing (if ``growth``), or after ``max_time`` s of simulated time. With
+    ``gyro`` the mapper gets each robot's IMU heading too."""
     from path_planning.sim import Simulator, resolve_paths
 
     if pose_source not in ("truth", "odom"):
@@ -70,14 +71,17 @@ def map_world(sim_params, mapper_config: MapperConfig = MapperConfig(),
             p = sim.truth(n).pose if pose_source == "truth" else sim.odometry(n).pose
             return (p.x, p.y, p.yaw)
 
+        headings = {n: None for n in sim.robot_names}
         state = sim.step(commands)
         while state.time < max_time:
             state = sim.step(commands)
+            if gyro and state.odom_tick:
+                headings.update({rs.name: rs.imu.heading for rs in state.robots})
             if state.scan_tick:
                 for rs in state.robots:
                     t0 = time.perf_counter()
                     est = mapper.add_scan(rs.name, source_pose(rs.name), rs.scan, angles,
-                                          params.lidar_range_min, params.lidar_range_max)
+                                          params.lidar_range_min, params.lidar_range_max, headings[rs.name])
                     insert_time += time.perf_counter() - t0
                     scans += 1
                     truth = sim.truth(rs.name).pose
@@ -102,7 +106,8 @@ def map_world(sim_params, mapper_config: MapperConfig = MapperConfig(),
 @dataclass(frozen=True)
 class RecordedScan:
     """One scan as the mapper node receives it: the robot, its stamp (s), the base pose in the robot's
-    odom frame at that stamp, the readings, and (for scoring only) the true base pose in the map."""
+    odom frame at that stamp, the readings, (for scoring only) the true base pose in the map, and the
+    gyro's yaw at that stamp (None: no gyro)."""
 
     robot: str
     stamp: float
@@ -112,6 +117,7 @@ class RecordedScan:
     range_min: float
     range_max: float
     truth: Optional[Tuple[float, float, float]] = None
+    heading: Optional[float] = None
 
 
 def replay(scans: Sequence[RecordedScan], mapper_config: MapperConfig = MapperConfig(),
@@ -140,9 +146,9 @@ def replay(scans: Sequence[RecordedScan], mapper_config: MapperConfig = MapperCo
             errors[s.robot], heading[s.robot], next_line[s.robot] = [], [], 0.0
         track = mapper.robots[s.robot]
         relocalizations = track.relocalizations
-        guess = mapper.predict(s.robot, s.odom_pose) if trace is not None else None   # the trace's "before"
+        guess = mapper.predict(s.robot, s.odom_pose, s.heading) if trace is not None else None   # the trace's "before"
         t0 = time.perf_counter()
-        est = mapper.add_scan(s.robot, s.odom_pose, s.ranges, s.angles, s.range_min, s.range_max)
+        est = mapper.add_scan(s.robot, s.odom_pose, s.ranges, s.angles, s.range_min, s.range_max, s.heading)
         insert_time += time.perf_counter() - t0
         if s.truth is None:
             continue

@@ -9,7 +9,10 @@ place of odometry: mapping with known poses. ``~missing_data_ray_length`` (m, de
 that returned nothing clears that far (open space becomes known; exploration needs it).
 ``~relocalize`` and ``~max_untrusted_distance``: :class:`MapperConfig`'s (a robot without a trusted
 match for that distance is lost: its scans go in provisionally until it relocalizes against the map
-without them; the mapper logs both as warnings).
+without them; the mapper logs both as warnings). ``~use_imu`` (default true): the heading of
+``/<robot>/imu`` (sensor_msgs/Imu, a TurtleBot3's gyro) at each scan's stamp turns the prediction
+in place of the wheels' (:class:`MultiRobotMapper`); a robot whose IMU says nothing by its first scans
+is mapped on its wheels alone, with a warning naming it.
 ``/<robot>/scan_mapped`` (std_msgs/Header, per scan: the header of the last scan it is done with,
 mapped or skipped; stamp 0 once it listens to the scans and as its first scan comes in): the simulator
 at rtf 0 waits for it before the next scan, so none is dropped while the mapper is busy. Scans it missed (a gap of more than one ``scan_time`` between stamps) and
@@ -30,25 +33,24 @@ import tf2_ros
 from geometry_msgs.msg import PoseStamped, TransformStamped
 from nav_msgs.msg import MapMetaData
 from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
-from sensor_msgs.msg import LaserScan
+from sensor_msgs.msg import Imu, LaserScan
 from std_msgs.msg import Header, String
 
 from path_planning.errors import ParamError, PathPlanningError, report
-from path_planning.geometry import compose, inverse
+from path_planning.geometry import compose, inverse, quaternion_to_yaw
+from path_planning.mapping.headings import Headings
 from path_planning.mapping.mapper import MapperConfig, MultiRobotMapper
 from path_planning.ros.conversions import pose2d_of, set_yaw
 from path_planning.ros.fleet_peers import fleet_names
 from path_planning.ros.map_msgs import metadata, to_msg
 from path_planning.ros.faults import init_node
 
-TF_WAIT = 0.5   # s of wall time a scan waits for its transform
-
-
-def _flag(value) -> bool:
+TF_WAIT = 0.5   # s of wall time a scan waits for its transform (and its IMU heading)
+def _flag(value, name: str = "~relocalize") -> bool:
     """A boolean parameter as given (bool("false") would be True: a silent wrong answer)."""
     if isinstance(value, bool):
         return value
-    raise ValueError(f"~relocalize must be true or false, got {value!r}")
+    raise ParamError(f"{name} must be true or false, got {value!r}")
 
 
 class MapperNode:
@@ -81,6 +83,9 @@ class MapperNode:
             raise ParamError(f"mapper parameter: {exc}") from None
         self.mapper = MultiRobotMapper(config, warn=rospy.logwarn)
         self.lock = threading.Lock()
+        self.use_imu = _flag(rospy.get_param("~use_imu", True), "~use_imu")
+        self.imu = {r: Headings() for r in self.robots}
+        self.no_imu = set()   # robots warned of: mapped on their wheels alone
         self.buffer = tf2_ros.Buffer(rospy.Duration(10.0))
         self.listener = tf2_ros.TransformListener(self.buffer)
         self.broadcaster = tf2_ros.TransformBroadcaster()
@@ -96,12 +101,16 @@ class MapperNode:
         self.last_tf_stamp = rospy.Time(0)
         self.scan_subs = [rospy.Subscriber(f"/{r}/scan", LaserScan, self.on_scan, callback_args=r, queue_size=1,
                                            buff_size=1 << 16) for r in self.robots]
+        if self.use_imu:
+            for r in self.robots:
+                rospy.Subscriber(f"/{r}/imu", Imu, self.on_imu, callback_args=r, queue_size=50)
         threading.Thread(target=self.announce, name="mapper-announce", daemon=True).start()
         rospy.Timer(rospy.Duration(self.interval), self.publish_map)
         if self.publish_tf:
             rospy.Timer(rospy.Duration(0.05), self.publish_transforms)
-        rospy.loginfo("mapper: robots %s, pose correction %s (relocalization %s), /map every %.1f s, %s map -> rX/odom",
-                      self.robots, "on" if correct else "off", "on" if config.relocalize else "off", self.interval,
+        rospy.loginfo("mapper: robots %s, pose correction %s (relocalization %s, heading from %s), /map every %.1f s, "
+                      "%s map -> rX/odom", self.robots, "on" if correct else "off", "on" if config.relocalize else "off",
+                      "the IMU" if self.use_imu else "the wheels", self.interval,
                       "publishing" if self.publish_tf else "not publishing")
 
     def announce(self) -> None:
@@ -124,6 +133,30 @@ class MapperNode:
             time.sleep(0.05)
         for pub in self.done_pubs.values():
             pub.publish(Header())
+
+    def on_imu(self, msg: Imu, robot: str) -> None:
+        q = msg.orientation
+        with self.lock:
+            self.imu[robot].add(msg.header.stamp.to_sec(), quaternion_to_yaw(q.x, q.y, q.z, q.w))
+
+    def _heading(self, robot: str, stamp: float):
+        """The IMU heading at a scan's stamp, waiting up to ``TF_WAIT`` s of wall time for the sample
+        after it (the simulator publishes it with the odometry, on another connection); None without
+        an IMU, warned once per robot."""
+        if not self.use_imu:
+            return None
+        imu = self.imu[robot]
+        deadline = time.monotonic() + TF_WAIT
+        while imu.count and not imu.covers(stamp) and time.monotonic() < deadline:
+            time.sleep(0.002)
+        with self.lock:
+            heading = imu.at(stamp)
+        if heading is None and robot not in self.no_imu and (imu.count or self.counts[robot]["mapped"] >= 5):
+            self.no_imu.add(robot)
+            rospy.logwarn("%s mapper: %s: the heading comes from the wheels alone (~use_imu false to "
+                          "say so)", robot, f"no /{robot}/imu around t={stamp:.2f} s" if imu.count else
+                          f"nothing on /{robot}/imu by its first scans")
+        return heading
 
     def on_scan(self, scan: LaserScan, robot: str) -> None:
         if robot not in self.last_stamp:   # the first scan takes long: "done with none yet" lets the
@@ -172,10 +205,11 @@ class MapperNode:
         odom_base = compose(pose2d_of(odom_scan), inverse(offset))
         ranges = np.asarray(scan.ranges, dtype=float)
         angles = scan.angle_min + scan.angle_increment * np.arange(ranges.size)
+        heading = self._heading(robot, scan.header.stamp.to_sec()) if self.pose_frame == "odom" else None
         with self.lock:
             if robot not in self.mapper.robots:
                 self.mapper.add_robot(robot, scan_offset=offset)
-            pose = self.mapper.add_scan(robot, odom_base, ranges, angles, scan.range_min, scan.range_max)
+            pose = self.mapper.add_scan(robot, odom_base, ranges, angles, scan.range_min, scan.range_max, heading)
             self.counts[robot]["mapped"] += 1
             self.dirty = True
         return pose
