@@ -5,7 +5,9 @@ clone compiling its modules, kept the mapper from its first scan for 22 s), then
 the robot's previous one. For ``~sim_time`` s of exploration every scan stamp the test sees on
 /ROBOT/scan comes back on /ROBOT/scan_mapped, and the mapper's own counts (``/mapper/scans``) of
 missed and skipped scans stay 0 from the simulator's first scan (0.2 s: 5 Hz), the mapper's first, on. With the simulator not waiting for the
-mapper (``/sim/mapper_timeout`` 0) both fail: about a scan in three is missed."""
+mapper (``/sim/mapper_timeout`` 0) both fail: about a scan in three is missed. Every scan is turned by
+the robot's gyro (``no_imu`` 0): the simulator's /ROBOT/imu sample at the scan's stamp reaches the
+mapper in time."""
 import json
 import time
 import unittest
@@ -44,7 +46,8 @@ class MappingLockstepTest(unittest.TestCase):
             self.assertGreater(len(seen), 0.9 * 5.0 * rospy.get_param("~sim_time"), f"{r}: scans seen")
             self.assertEqual([t * 1e-9 for t in seen if t not in mapped], [], f"{r}: scans the mapper never finished")
             self.assertLessEqual(counts[r]["first"], 1.0 / 5.0 + 1e-6, f"{r}: the mapper's first scan")  # the sim's first
-            self.assertEqual((counts[r]["missed"], counts[r]["skipped"]), (0, 0), f"{r}: {counts[r]}")
+            self.assertEqual((counts[r]["missed"], counts[r]["skipped"], counts[r]["no_imu"]), (0, 0, 0),
+                             f"{r}: {counts[r]}")
 
 
 if __name__ == "__main__":

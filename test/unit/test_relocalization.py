@@ -186,3 +186,22 @@ def test_mapper_parameters_are_checked():
         MatcherConfig(reloc_min_constraint=0.6)
     with pytest.raises(ParamError, match="reloc_min_facing"):
         MatcherConfig(reloc_min_facing=1.5)
+
+
+def test_with_a_gyro_the_relocalization_searches_only_near_the_gyro_heading():
+    """A lost robot's estimate 0.1 rad off: the full search (±reloc_yaw) finds the heading back;
+    with a gyro holding the heading the search spans only ±reloc_yaw_gyro (a live run relocalized
+    3.6° off its gyro's heading, onto the wrong walls), and a pose that far off is refused, not
+    forced onto the map at the window's edge."""
+    world = room_world()
+    g = _room_map(world, [(-2.0, -1.0, 0.0), (-1.5, 1.2, 1.0), (0.0, -1.2, 2.0)])
+    true = (-0.8, 0.2, 0.4)
+    guess = (true[0], true[1], true[2] + 0.1)
+    m = CorrelativeMatcher()
+    points = m.end_points(scan(world, true), ANGLES, R_MIN, R_MAX)
+    full = m.relocalize(g, guess, *points)
+    assert full and abs(full.pose[2] - true[2]) < 0.015 and math.hypot(full.pose[0] - true[0], full.pose[1] - true[1]) < 0.06
+    near = m.relocalize(g, guess, *points, gyro=True)
+    assert not near and "edge" in near.reason, near
+    held = m.relocalize(g, (true[0] + 0.2, true[1], true[2] + 0.02), *points, gyro=True)   # the gyro's heading
+    assert held and math.hypot(held.pose[0] - true[0], held.pose[1] - true[1]) < 0.06, held

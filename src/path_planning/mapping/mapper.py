@@ -25,7 +25,9 @@ A robot with a gyro (a TurtleBot3's IMU) gives each scan its ``heading`` too: th
 integrated, in any fixed frame. The prediction then turns by the gyro's change of heading since the
 last scan and takes only the translation from the wheels, whose heading is what drifts (a wheel's
 slip turns the odometry; a gyro's bias turns it by a few hundredths of a degree a minute), as
-Cartographer's TurtleBot3 configuration (``use_imu_data``) and the robot's own firmware do.
+Cartographer's TurtleBot3 configuration (``use_imu_data``) and the robot's own firmware do; a match
+may then move the heading only a little off the gyro's (``prior_yaw_gyro``), and a relocalization
+search it only within ``reloc_yaw_gyro``.
 """
 from __future__ import annotations
 
@@ -174,7 +176,7 @@ class MultiRobotMapper:
         if t.lost:
             t.lost_log.append((pose, t.untrusted, self.matcher.end_points(*scan, t.scan_offset)) + scan)
             if (len(t.lost_log) - 1) % cfg.reloc_every == 0:
-                pose = self._relocalize(t, pose)
+                pose = self._relocalize(t, pose, gyro=heading is not None)
             if t.lost and len(t.lost_log) >= cfg.max_provisional_scans:
                 self.warn(f"mapper: {t.name} lost for {t.lost_distance:.1f} m without relocalizing: its "
                           f"{len(t.lost_log)} provisional scans stay in the map as they were matched")
@@ -213,7 +215,7 @@ class MultiRobotMapper:
         t.lost, t.anchor, t.lost_log, t.lost_distance = True, self.grid.copy(), [], t.untrusted
         self.warn(f"mapper: {t.name}: {why}: its scans are provisional until it relocalizes against the map")
 
-    def _relocalize(self, t: RobotTrack, pose: Pose) -> Pose:
+    def _relocalize(self, t: RobotTrack, pose: Pose, gyro: bool = False) -> Pose:
         """The end points of the lost robot's last ``reloc_scans`` scans (at their provisional poses)
         relocalized against its anchor; on success the provisional scans' walls are moved, the
         correction spread over them in proportion to the untrusted distance up to each (the drift
@@ -231,11 +233,12 @@ class MultiRobotMapper:
         reach = min(max(cfg.matcher.reloc_xy, cfg.reloc_growth * t.lost_distance),
                     max(cfg.reloc_max_xy, cfg.matcher.reloc_xy))
         reloc = self.matcher.relocalize(t.anchor, pose, np.concatenate(xs), np.concatenate(ys), np.concatenate(bs),
-                                        np.concatenate(fs), reach)
+                                        np.concatenate(fs), reach, gyro)
         if not reloc:
             return pose
         found = reloc.pose
-        refined = self.matcher.match(t.anchor, found, *t.lost_log[-1][3:], t.scan_offset)  # the last scan, finer
+        refined = self.matcher.match(t.anchor, found, *t.lost_log[-1][3:], t.scan_offset,  # the last scan, finer
+                                     gyro=gyro)
         if refined:
             found = refined.pose
         d = (found[0] - pose[0], found[1] - pose[1], wrap_angle(found[2] - pose[2]))

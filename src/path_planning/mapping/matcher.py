@@ -54,6 +54,8 @@ class MatcherConfig:
     # position, accepted only when unambiguous
     reloc_xy: float = 0.6            # m, half width of its translation window
     reloc_yaw: float = 0.6           # rad, half width of its heading window (34°)
+    reloc_yaw_gyro: float = 0.05     # rad, that half width when a gyro holds the heading (a wider
+                                     # one let a lost robot relocalize 3.6° off its gyro's heading)
     reloc_yaw_step: float = 0.02     # rad, its heading step ...
     reloc_xy_cells: int = 2          # ... and translation step (cells); the best is then refined
     reloc_points: int = 160          # end points it scores (evenly subsampled from the recent scans')
@@ -84,7 +86,7 @@ class MatcherConfig:
             raise ParamError(f"matcher parameter 'reloc_min_facing' must be in [0, 1], got {self.reloc_min_facing!r}")
         if not 0 <= self.reloc_min_inliers <= 1:
             raise ParamError(f"matcher parameter 'reloc_min_inliers' must be in [0, 1], got {self.reloc_min_inliers!r}")
-        for name in ("reloc_xy", "reloc_yaw", "reloc_yaw_step", "reloc_distinct_xy", "reloc_distinct_yaw",
+        for name in ("reloc_xy", "reloc_yaw", "reloc_yaw_gyro", "reloc_yaw_step", "reloc_distinct_xy", "reloc_distinct_yaw",
                      "reloc_xy_cells"):
             if not getattr(self, name) > 0:
                 raise ParamError(f"matcher parameter '{name}' must be > 0, got {getattr(self, name)!r}")
@@ -214,8 +216,10 @@ class CorrelativeMatcher:
         return px, py, beam + scan_offset[2], facing + scan_offset[2]
 
     def relocalize(self, grid: LogOddsGrid, guess: Sequence[float], px: np.ndarray, py: np.ndarray,
-                   beam: np.ndarray, facing: np.ndarray, reach: Optional[float] = None) -> RelocResult:
-        """Find the base pose within ``reach`` (default ``reloc_xy``) / ``reloc_yaw`` of ``guess`` that puts the end points
+                   beam: np.ndarray, facing: np.ndarray, reach: Optional[float] = None,
+                   gyro: bool = False) -> RelocResult:
+        """Find the base pose within ``reach`` (default ``reloc_xy``) / ``reloc_yaw`` (``reloc_yaw_gyro``
+        with a ``gyro`` holding the heading) of ``guess`` that puts the end points
         (``px``, ``py`` in the base frame, beam directions ``beam``; several scans' at once give more
         structure) on the map, with no motion prior: every heading (``reloc_yaw_step``) × every
         one-cell shift scored exhaustively (each beam against cells hit from its direction at that
@@ -240,7 +244,7 @@ class CorrelativeMatcher:
         win = self._window(grid, guess, px, py, None, (math.inf, math.inf), reach, turn=True)
         if win is None:
             return RelocResult(guess, False, "no map around the end points")
-        n_yaw = int(math.ceil(cfg.reloc_yaw / cfg.reloc_yaw_step))
+        n_yaw = int(math.ceil((cfg.reloc_yaw_gyro if gyro else cfg.reloc_yaw) / cfg.reloc_yaw_step))
         dyaw = cfg.reloc_yaw_step * np.arange(-n_yaw, n_yaw + 1)
         _, hp, wp = win.field.shape
         n_xy = int(math.ceil(reach / win.res))

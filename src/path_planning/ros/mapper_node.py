@@ -17,7 +17,8 @@ is mapped on its wheels alone, with a warning naming it.
 mapped or skipped; stamp 0 once it listens to the scans and as its first scan comes in): the simulator
 at rtf 0 waits for it before the next scan, so none is dropped while the mapper is busy. Scans it missed (a gap of more than one ``scan_time`` between stamps) and
 skipped (no transform) are warnings; latched ``~scans`` (std_msgs/String, JSON, with each /map):
-per robot the scans ``mapped``, ``missed`` and ``skipped`` so far and the stamp of the ``first``.
+per robot the scans ``mapped``, ``missed``, ``skipped`` and turned without an IMU sample (``no_imu``)
+so far and the stamp of the ``first``.
 """
 from __future__ import annotations
 
@@ -85,7 +86,7 @@ class MapperNode:
         self.lock = threading.Lock()
         self.use_imu = _flag(rospy.get_param("~use_imu", True), "~use_imu")
         self.imu = {r: Headings() for r in self.robots}
-        self.no_imu = set()   # robots warned of: mapped on their wheels alone
+        self.no_imu = set()   # robots warned of: nothing on their IMU topic
         self.buffer = tf2_ros.Buffer(rospy.Duration(10.0))
         self.listener = tf2_ros.TransformListener(self.buffer)
         self.broadcaster = tf2_ros.TransformBroadcaster()
@@ -94,7 +95,7 @@ class MapperNode:
         self.pose_pubs = {r: rospy.Publisher(f"/{r}/mapped_pose", PoseStamped, queue_size=5) for r in self.robots}
         self.done_pubs = {r: rospy.Publisher(f"/{r}/scan_mapped", Header, queue_size=5) for r in self.robots}
         self.counts_pub = rospy.Publisher("~scans", String, queue_size=1, latch=True)
-        self.counts = {r: {"mapped": 0, "missed": 0, "skipped": 0, "first": None} for r in self.robots}
+        self.counts = {r: {"mapped": 0, "missed": 0, "skipped": 0, "no_imu": 0, "first": None} for r in self.robots}
         self.last_stamp = {}
         self.dirty = False
         self.last_map = rospy.Time(0)
@@ -142,7 +143,8 @@ class MapperNode:
     def _heading(self, robot: str, stamp: float):
         """The IMU heading at a scan's stamp, waiting up to ``TF_WAIT`` s of wall time for the sample
         after it (the simulator publishes it with the odometry, on another connection); None without
-        an IMU, warned once per robot."""
+        one. Nothing on the IMU topic by the first scans is warned of once; a scan without a sample
+        around its stamp (a gap, a late sample) is counted (``~scans``: ``no_imu``) and warned of."""
         if not self.use_imu:
             return None
         imu = self.imu[robot]
@@ -151,12 +153,18 @@ class MapperNode:
             time.sleep(0.002)
         with self.lock:
             heading = imu.at(stamp)
-        if heading is None and robot not in self.no_imu and (imu.count or self.counts[robot]["mapped"] >= 5):
-            self.no_imu.add(robot)
-            rospy.logwarn("%s mapper: %s: the heading comes from the wheels alone (~use_imu false to "
-                          "say so)", robot, f"no /{robot}/imu around t={stamp:.2f} s" if imu.count else
-                          f"nothing on /{robot}/imu by its first scans")
-        return heading
+        if heading is not None:
+            return heading
+        if not imu.count:
+            if robot not in self.no_imu and self.counts[robot]["mapped"] >= 5:
+                self.no_imu.add(robot)
+                rospy.logwarn("%s mapper: nothing on /%s/imu by its first scans: its heading comes from the "
+                              "wheels alone (~use_imu false says so)", robot, robot)
+            return None
+        self.counts[robot]["no_imu"] += 1
+        rospy.logwarn_throttle(10.0, "%s mapper: no /%s/imu sample around t=%.2f s: that scan turned by the wheels "
+                               "(%d so far)", robot, robot, stamp, self.counts[robot]["no_imu"])
+        return None
 
     def on_scan(self, scan: LaserScan, robot: str) -> None:
         if robot not in self.last_stamp:   # the first scan takes long: "done with none yet" lets the
