@@ -182,6 +182,8 @@ def launch_args(fleet: Fleet) -> List[Tuple[str, str, str]]:
          ("seed_sim", "0", "seed of the simulator's lidar and odometry noise"),
          ("odom_noise", "0.0", "std of the relative error of each wheel increment"),
          ("lidar_noise", "0.0", "std of the noise on each laser range, m"),
+         ("gyro_bias", "", "the gyro's bias, rad/s (its sign drawn by seed_sim); empty: the TurtleBot3 Gazebo model's"),
+         ("gyro_noise", "", "std of the gyro's white noise per sample, rad/s; empty: the TurtleBot3 Gazebo model's"),
          ("await_mapper", "", "true: at rtf 0 the simulator's first scans wait until a mapper listens to every "
                               "robot it maps (mapping.launch); empty: the simulator's default (they do not)"),
          ("await_controllers", "$(arg planners)", "at rtf 0 the simulator holds after its first odometry until these "
@@ -240,6 +242,8 @@ def launch_xml(fleet: Fleet, rviz_config: str = "") -> str:
           '      <param name="seed" value="$(arg seed_sim)"/>',
           '      <param name="odom_noise" value="$(arg odom_noise)"/>',
           '      <param name="lidar_noise" value="$(arg lidar_noise)"/>',
+          '''      <param if="$(eval arg('gyro_bias') != '')" name="gyro_bias" value="$(arg gyro_bias)"/>''',
+          '''      <param if="$(eval arg('gyro_noise') != '')" name="gyro_noise" value="$(arg gyro_noise)"/>''',
           # the start waits only in lockstep (the simulator warns of one set where it cannot apply)
           f'''      <param if="$(eval arg('await_mapper') != '' and {IN_LOCKSTEP})" '''
           '''name="await_mapper" value="$(arg await_mapper)"/>''',

@@ -72,6 +72,18 @@ def test_the_start_waits_reach_the_simulator_only_at_rtf_0_in_lockstep(tmp_path,
     assert {k: v.value for k, v in cfg.params.items() if "await" in k} == waits
 
 
+@pytest.mark.parametrize("argv, gyro", [
+    ([], {}),   # the simulator's own defaults: the TurtleBot3 Gazebo model's gyro
+    (["gyro_bias:=1.7e-4", "gyro_noise:=0.001"], {"/sim/gyro_bias": 1.7e-4, "/sim/gyro_noise": 0.001}),
+])
+def test_a_worse_gyro_reaches_the_simulator_only_when_asked(tmp_path, argv, gyro):
+    config, xmlloader = pytest.importorskip("roslaunch.config"), pytest.importorskip("roslaunch.xmlloader")
+    launch, _ = write(load_fleet(os.path.join(ROOT, "test", "fleets", "three.yaml")), str(tmp_path), TEMPLATE)
+    cfg = config.ROSLaunchConfig()
+    xmlloader.XmlLoader().load(launch, cfg, argv=argv, verbose=False)
+    assert {k: v.value for k, v in cfg.params.items() if "gyro" in k} == gyro
+
+
 def test_an_override_the_fleet_does_not_declare_is_an_error_with_a_hint():
     fleet = load_fleet(os.path.join(ROOT, "test", "fleets", "three.yaml"))
     check_overrides(fleet, ["goal_r3:=none", "x_r3:=1", "seed:=4", "map_source_r2:=map", "goals:=false"])
