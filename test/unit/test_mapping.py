@@ -354,3 +354,6 @@ def test_headings_unwrap_interpolate_and_say_where_they_have_none():
     assert h.count == 3
     h.add(0.2 + 2 * GAP, -2.9)
     assert h.at(0.2 + GAP) is None                        # a gap in the samples: no heading there
+    h.add(0.0, 1.0)                                       # time went back: the old samples go
+    h.add(0.1, 1.1)
+    assert h.at(0.05) == pytest.approx(1.05) and h.count == 6

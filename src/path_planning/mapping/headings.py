@@ -20,8 +20,11 @@ class Headings:
         self.count = 0
 
     def add(self, stamp: float, yaw: float) -> None:
+        if self.stamps and stamp < self.stamps[-1] - GAP:   # time went back (a restarted simulator)
+            self.stamps.clear()
+            self.yaws.clear()
         if self.stamps and stamp <= self.stamps[-1]:
-            return   # a repeated or older sample (a restarted driver): kept out of the interpolation
+            return   # a repeated or out-of-order sample: kept out of the interpolation
         if self.yaws:
             yaw = self.yaws[-1] + wrap_angle(yaw - self.yaws[-1])
         self.stamps.append(stamp)

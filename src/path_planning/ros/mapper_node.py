@@ -47,6 +47,8 @@ from path_planning.ros.map_msgs import metadata, to_msg
 from path_planning.ros.faults import init_node
 
 TF_WAIT = 0.5   # s of wall time a scan waits for its transform (and its IMU heading)
+
+
 def _flag(value, name: str = "~relocalize") -> bool:
     """A boolean parameter as given (bool("false") would be True: a silent wrong answer)."""
     if isinstance(value, bool):
@@ -86,6 +88,7 @@ class MapperNode:
         self.lock = threading.Lock()
         self.use_imu = _flag(rospy.get_param("~use_imu", True), "~use_imu")
         self.imu = {r: Headings() for r in self.robots}
+        self.imu_lock = threading.Lock()   # not self.lock: a relocalization holds that for seconds
         self.no_imu = set()   # robots warned of: nothing on their IMU topic
         self.buffer = tf2_ros.Buffer(rospy.Duration(10.0))
         self.listener = tf2_ros.TransformListener(self.buffer)
@@ -137,7 +140,7 @@ class MapperNode:
 
     def on_imu(self, msg: Imu, robot: str) -> None:
         q = msg.orientation
-        with self.lock:
+        with self.imu_lock:
             self.imu[robot].add(msg.header.stamp.to_sec(), quaternion_to_yaw(q.x, q.y, q.z, q.w))
 
     def _heading(self, robot: str, stamp: float):
@@ -149,10 +152,12 @@ class MapperNode:
             return None
         imu = self.imu[robot]
         deadline = time.monotonic() + TF_WAIT
-        while imu.count and not imu.covers(stamp) and time.monotonic() < deadline:
+        while True:
+            with self.imu_lock:
+                if not imu.count or imu.covers(stamp) or time.monotonic() > deadline:
+                    heading = imu.at(stamp)
+                    break
             time.sleep(0.002)
-        with self.lock:
-            heading = imu.at(stamp)
         if heading is not None:
             return heading
         if not imu.count:
