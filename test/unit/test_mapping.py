@@ -204,14 +204,16 @@ def test_matcher_does_not_pull_a_scan_onto_the_far_face_of_a_thin_wall():
 def test_estimate_follows_odometry_along_a_lone_wall():
     # Driving 2.4 m beside one straight wall with perfect odometry: the scans cannot tell where along
     # the wall the robot is, so the estimate must stay on the odometry (a loose prior let it slide by
-    # whole cells towards the map's discretization, 0.09 m here).
+    # whole cells towards the map's discretization, 0.09 m here). It may move by less than a cell:
+    # the mapped wall ends where the laser's range does, mid-cell, and the end cell's surface point
+    # (the mean of its hits) lies inside it, which moves it 0.0375 m once.
     world = World(boxes=(Box("wall", 0.0, 0.0, 30.0, 0.15),))
     mapper = MultiRobotMapper(MapperConfig(grid=SMALL))
     mapper.add_robot("a")
     for k in range(60):
         p = (-1.5 + 0.04 * k, -1.0, 0.0)
         est = mapper.add_scan("a", p, scan(world, p), ANGLES, R_MIN, R_MAX)
-        assert math.hypot(est[0] - p[0], est[1] - p[1]) < 0.02 and abs(est[2]) < 0.005, (k, est)
+        assert math.hypot(est[0] - p[0], est[1] - p[1]) < 0.04 and abs(est[2]) < 0.005, (k, est)
     assert mapper.robots["a"].accepted >= 55
 
 
@@ -357,3 +359,21 @@ def test_headings_unwrap_interpolate_and_say_where_they_have_none():
     h.add(0.0, 1.0)                                       # time went back: the old samples go
     h.add(0.1, 1.1)
     assert h.at(0.05) == pytest.approx(1.05) and h.count == 6
+
+
+def test_a_match_finds_the_walls_where_they_are_inside_their_cells():
+    """The room mapped from true poses, its wall faces on cell borders (y = −2.0 m, x = 3.0 m, ...:
+    0.025 m from the centres of the cells their hits fall in), a scan matched from a guess 0.05 m off
+    with a loose prior: the match lands within the matcher's finest step of the true pose. Matched
+    to the occupied cells' centres it landed 0.034 m off, half a cell towards them: at each new wall
+    a creep that the map then followed. The cells' surface points (the mean of their hits) are
+    where the faces are."""
+    world = room_world()
+    g = _room_map(world, [(-2.0, -1.0, 0.0), (-1.5, 1.2, 1.0), (0.0, -1.2, 2.0), (2.2, 1.0, 3.0)])
+    m = CorrelativeMatcher()
+    worst = 0.0
+    for true in [(-1.0, 0.3, 0.4), (0.4, -0.8, 2.0), (2.4, 0.9, -1.0), (-2.2, -1.2, 3.0)]:
+        guess = (true[0] + 0.04, true[1] - 0.03, true[2])
+        res = m.match(g, guess, scan(world, true), ANGLES, R_MIN, R_MAX, motion=(1.0, 0.0))
+        worst = max(worst, math.hypot(res.pose[0] - true[0], res.pose[1] - true[1]))
+    assert worst < 0.025, worst

@@ -146,12 +146,15 @@ class LogOddsGrid:
         self.observed = np.zeros((spec.height, spec.width), dtype=bool)
         self.hit_directions = np.zeros((spec.height, spec.width), dtype=np.uint8)  # bit k: hit from sector k
         self.facing = np.zeros((spec.height, spec.width), dtype=np.uint8)  # bit k: a surface facing sector k
+        self.hit_sum = np.zeros((2, spec.height, spec.width), dtype=np.float64)  # Σ x, Σ y of the hits (m)
+        self.hit_count = np.zeros((spec.height, spec.width), dtype=np.float64)
         self.scans = 0
 
     def copy(self) -> "LogOddsGrid":
         out = LogOddsGrid(self.spec, self.model)
         out.logodds, out.observed = self.logodds.copy(), self.observed.copy()
         out.hit_directions, out.facing = self.hit_directions.copy(), self.facing.copy()
+        out.hit_sum, out.hit_count = self.hit_sum.copy(), self.hit_count.copy()
         out.scans = self.scans
         return out
 
@@ -186,6 +189,10 @@ class LogOddsGrid:
         hit_cells = hit_cells[inside]
         w = self.spec.width
         hit_all = hit_cells[:, 1] * w + hit_cells[:, 0]
+        hit_ends = ends[hit][inside]
+        np.add.at(self.hit_sum[0].reshape(-1), hit_all, hit_ends[:, 0])
+        np.add.at(self.hit_sum[1].reshape(-1), hit_all, hit_ends[:, 1])
+        np.add.at(self.hit_count.reshape(-1), hit_all, 1.0)
         for bits, direction in ((self.hit_directions, angles[use][hit]), (self.facing, facing)):
             sector = direction_bin(pose[2] + direction[inside])
             np.bitwise_or.at(bits.reshape(-1), hit_all, ((1 << sector) | (1 << ((sector + 1) % DIRECTION_BINS))
@@ -234,9 +241,12 @@ class LogOddsGrid:
         with ``facing`` one per direction a surface faces.
 
         Returns ``(field, (i0, j0))``: ``field[k, j − j0, i − i0]`` is
-        ``log(p_random + (1 − p_random)·exp(−d²/2σ²))`` with d the distance (m) from cell (i, j) to
-        the nearest occupied cell hit by a beam of sector k (facing sector k); cells off the grid
-        count as empty.
+        ``log(p_random + (1 − p_random)·exp(−d²/2σ²))`` with d the distance (m) from cell (i, j)'s
+        centre to the surface point (the mean of the hits) of the nearest occupied cell hit by a beam
+        of sector k (facing sector k); cells off the grid count as empty. The surface point, not the
+        cell's centre: a wall lies anywhere in its cells, and matching to their centres pulled the
+        estimate by up to half a cell at each new wall, a creep the map then followed
+        (bench/results/exploration.md).
         """
         from scipy.ndimage import distance_transform_edt
 
@@ -251,9 +261,19 @@ class LogOddsGrid:
             source = self.facing if facing else self.hit_directions
             bits[j_lo - j0:j_hi - j0, i_lo - i0:i_hi - i0] = np.where(occ, source[j_lo:j_hi, i_lo:i_hi], 0)
         field = np.full((DIRECTION_BINS,) + bits.shape, math.log(p_random))
+        # each occupied cell's surface point: the mean of its hits
+        px = np.zeros(bits.shape)
+        py = np.zeros(bits.shape)
+        if i_lo < i_hi and j_lo < j_hi:
+            n = np.maximum(self.hit_count[j_lo:j_hi, i_lo:i_hi], 1.0)
+            px[j_lo - j0:j_hi - j0, i_lo - i0:i_hi - i0] = self.hit_sum[0, j_lo:j_hi, i_lo:i_hi] / n
+            py[j_lo - j0:j_hi - j0, i_lo - i0:i_hi - i0] = self.hit_sum[1, j_lo:j_hi, i_lo:i_hi] / n
+        cx = spec.origin[0] + spec.resolution * (np.arange(i0, i1) + 0.5)[None, :]
+        cy = spec.origin[1] + spec.resolution * (np.arange(j0, j1) + 0.5)[:, None]
         for k in range(DIRECTION_BINS):
             occ = (bits & (1 << k)) != 0
             if occ.any():
-                d = distance_transform_edt(~occ) * spec.resolution  # to occupied cell centres
+                _, (nj, ni) = distance_transform_edt(~occ, return_indices=True)  # the nearest occupied cell
+                d = np.hypot(cx - px[nj, ni], cy - py[nj, ni])                  # to its surface point
                 field[k] = np.log(p_random + (1.0 - p_random) * np.exp(-0.5 * (d / sigma) ** 2))
         return field, (int(i0), int(j0))

@@ -255,6 +255,7 @@ class MultiRobotMapper:
         raised = self.grid.logodds > t.anchor.logodds
         self.grid.logodds[raised] = t.anchor.logodds[raised]
         self.grid.hit_directions[:], self.grid.facing[:] = t.anchor.hit_directions, t.anchor.facing
+        self.grid.hit_sum[:], self.grid.hit_count[:] = t.anchor.hit_sum, t.anchor.hit_count
         total = max(t.untrusted, 1e-9)
         for pose_i, drift, _, ranges, angles, range_min, range_max in t.lost_log:
             f = min(max(drift / total, 0.0), 1.0)
