@@ -65,11 +65,17 @@ def test_launch_and_rviz_have_one_of_everything_per_robot(tmp_path):
 ])
 def test_the_start_waits_reach_the_simulator_only_at_rtf_0_in_lockstep(tmp_path, argv, waits):
     """Elsewhere they cannot apply, and the simulator warns of one that is set (SimParams.ignored_waits)."""
+    assert _params_of_three(tmp_path, argv, "await") == waits
+
+
+def _params_of_three(tmp_path, argv, needle):
+    """The parameters whose name holds ``needle`` that test/fleets/three.yaml's generated launch sets
+    with ``argv``, as roslaunch's own XmlLoader reads them."""
     config, xmlloader = pytest.importorskip("roslaunch.config"), pytest.importorskip("roslaunch.xmlloader")
     launch, _ = write(load_fleet(os.path.join(ROOT, "test", "fleets", "three.yaml")), str(tmp_path), TEMPLATE)
     cfg = config.ROSLaunchConfig()
     xmlloader.XmlLoader().load(launch, cfg, argv=argv, verbose=False)
-    assert {k: v.value for k, v in cfg.params.items() if "await" in k} == waits
+    return {k: v.value for k, v in cfg.params.items() if needle in k}
 
 
 @pytest.mark.parametrize("argv, gyro", [
@@ -77,11 +83,7 @@ def test_the_start_waits_reach_the_simulator_only_at_rtf_0_in_lockstep(tmp_path,
     (["gyro_bias:=1.7e-4", "gyro_noise:=0.001"], {"/sim/gyro_bias": 1.7e-4, "/sim/gyro_noise": 0.001}),
 ])
 def test_a_worse_gyro_reaches_the_simulator_only_when_asked(tmp_path, argv, gyro):
-    config, xmlloader = pytest.importorskip("roslaunch.config"), pytest.importorskip("roslaunch.xmlloader")
-    launch, _ = write(load_fleet(os.path.join(ROOT, "test", "fleets", "three.yaml")), str(tmp_path), TEMPLATE)
-    cfg = config.ROSLaunchConfig()
-    xmlloader.XmlLoader().load(launch, cfg, argv=argv, verbose=False)
-    assert {k: v.value for k, v in cfg.params.items() if "gyro" in k} == gyro
+    assert _params_of_three(tmp_path, argv, "gyro") == gyro
 
 
 def test_an_override_the_fleet_does_not_declare_is_an_error_with_a_hint():
