@@ -203,5 +203,34 @@ def test_with_a_gyro_the_relocalization_searches_only_near_the_gyro_heading():
     assert full and abs(full.pose[2] - true[2]) < 0.015 and math.hypot(full.pose[0] - true[0], full.pose[1] - true[1]) < 0.06
     near = m.relocalize(g, guess, *points, gyro=True)
     assert not near and "edge" in near.reason, near
-    held = m.relocalize(g, (true[0] + 0.2, true[1], true[2] + 0.02), *points, gyro=True)   # the gyro's heading
+    held = m.relocalize(g, (true[0] + 0.2, true[1], true[2] + 0.01), *points, gyro=True)   # the gyro's heading
     assert held and math.hypot(held.pose[0] - true[0], held.pose[1] - true[1]) < 0.06, held
+
+
+def test_with_a_gyro_a_pose_turned_off_its_heading_is_refused():
+    """A pose 0.03 rad off the gyro's heading lies inside the search (±reloc_yaw_gyro) and is found
+    without a gyro, but a gyro drifts far less than that while a robot is lost: with one it is refused
+    (a live run relocalized 1.9° off a heading the gyro held to 0.2°, and the gyro kept it there)."""
+    world = room_world()
+    g = _room_map(world, [(-2.0, -1.0, 0.0), (-1.5, 1.2, 1.0), (0.0, -1.2, 2.0)])
+    true = (-0.8, 0.2, 0.4)
+    guess = (true[0] + 0.2, true[1], true[2] + 0.03)
+    m = CorrelativeMatcher()
+    assert m.config.reloc_turn_gyro < 0.03 < m.config.reloc_yaw_gyro - m.config.reloc_yaw_step
+    points = m.end_points(scan(world, true), ANGLES, R_MIN, R_MAX)
+    free = m.relocalize(g, guess, *points)
+    assert free and abs(free.pose[2] - true[2]) < 0.01, free
+    held = m.relocalize(g, guess, *points, gyro=True)
+    assert not held and held.pose == guess and "off the gyro's heading" in held.reason, held
+
+
+def test_the_relocalization_window_grows_more_slowly_with_a_gyro():
+    """With the heading held by a gyro, the wheels' drift is their slip along the path (0.1 m after
+    18 m in mundo); a window grown as fast as without one let a robot lost 46 m relocalize 2.5 m off."""
+    cfg = MapperConfig()
+    assert cfg.reloc_reach(3.0, gyro=True) == cfg.reloc_reach(3.0, gyro=False) == cfg.matcher.reloc_xy
+    assert cfg.reloc_reach(46.0, gyro=False) == cfg.reloc_max_xy
+    assert cfg.reloc_reach(46.0, gyro=True) == pytest.approx(46.0 * cfg.reloc_growth_gyro)
+    assert cfg.reloc_reach(46.0, gyro=True) < 1.0
+    with pytest.raises(ParamError, match="reloc_growth_gyro"):
+        MapperConfig(reloc_growth_gyro=-0.01)

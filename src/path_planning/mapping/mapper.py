@@ -27,7 +27,8 @@ last scan and takes only the translation from the wheels, whose heading is what 
 slip turns the odometry; a gyro's bias turns it by a few hundredths of a degree a minute), as
 Cartographer's TurtleBot3 configuration (``use_imu_data``) and the robot's own firmware do; a match
 may then move the heading only a little off the gyro's (``prior_yaw_gyro``), and a relocalization
-search it only within ``reloc_yaw_gyro``.
+search it only within ``reloc_yaw_gyro`` and its position within a window that grows more slowly with
+the distance lost (``reloc_growth_gyro``).
 """
 from __future__ import annotations
 
@@ -60,6 +61,9 @@ class MapperConfig:
     reloc_scans: int = 25            # it relocalizes the end points of its last this many scans ...
     reloc_every: int = 2             # ... every this many scans
     reloc_growth: float = 0.05       # m of search window per m lost, beyond the matcher's reloc_xy ...
+    reloc_growth_gyro: float = 0.02  # ... with a gyro holding the heading (the wheels' drift is then
+                                     # their slip along the path alone: 0.1 m after 18 m in mundo; 0.05
+                                     # let a robot lost 46 m relocalize 2.5 m off, onto the wrong walls) ...
     reloc_max_xy: float = 2.0        # ... up to this half width (odometry drifts with the distance)
     max_provisional_scans: int = 5000  # a robot lost this long (17 min of 5 Hz scans) keeps its scans as they are
     grid: GridSpec = GridSpec()
@@ -73,11 +77,18 @@ class MapperConfig:
         for name in ("reloc_scans", "reloc_every", "max_provisional_scans"):
             if not getattr(self, name) >= 1:
                 raise ParamError(f"mapper parameter '{name}' must be >= 1, got {getattr(self, name)!r}")
-        for name in ("reloc_growth", "reloc_max_xy"):
+        for name in ("reloc_growth", "reloc_growth_gyro", "reloc_max_xy"):
             if not (math.isfinite(getattr(self, name)) and getattr(self, name) >= 0):
                 raise ParamError(f"mapper parameter '{name}' must be a number >= 0, got {getattr(self, name)!r}")
         if not self.trusted_points >= 1:
             raise ParamError(f"mapper parameter 'trusted_points' must be >= 1, got {self.trusted_points!r}")
+
+    def reloc_reach(self, lost_distance: float, gyro: bool) -> float:
+        """The relocalization window's half width (m) for a robot lost ``lost_distance`` m: it grows
+        with the distance (the odometry drift does), more slowly with a ``gyro`` holding the heading,
+        from the matcher's ``reloc_xy`` up to ``reloc_max_xy``."""
+        growth = self.reloc_growth_gyro if gyro else self.reloc_growth
+        return min(max(self.matcher.reloc_xy, growth * lost_distance), max(self.reloc_max_xy, self.matcher.reloc_xy))
 
 
 @dataclass
@@ -229,11 +240,8 @@ class MultiRobotMapper:
             ys.append(ry + s * px + c * py)
             bs.append(ryaw + beam)
             fs.append(ryaw + facing)
-        cfg = self.config   # the window grows with the distance lost (the odometry drift grows with it)
-        reach = min(max(cfg.matcher.reloc_xy, cfg.reloc_growth * t.lost_distance),
-                    max(cfg.reloc_max_xy, cfg.matcher.reloc_xy))
         reloc = self.matcher.relocalize(t.anchor, pose, np.concatenate(xs), np.concatenate(ys), np.concatenate(bs),
-                                        np.concatenate(fs), reach, gyro)
+                                        np.concatenate(fs), self.config.reloc_reach(t.lost_distance, gyro), gyro)
         if not reloc:
             return pose
         found = reloc.pose

@@ -55,7 +55,11 @@ class MatcherConfig:
     reloc_xy: float = 0.6            # m, half width of its translation window
     reloc_yaw: float = 0.6           # rad, half width of its heading window (34°)
     reloc_yaw_gyro: float = 0.05     # rad, that half width when a gyro holds the heading (a wider
-                                     # one let a lost robot relocalize 3.6° off its gyro's heading)
+                                     # one let a lost robot relocalize 3.6° off its gyro's heading) ...
+    reloc_turn_gyro: float = 0.015   # rad: ... and a pose found farther than this off the gyro's heading
+                                     # is refused (one 1.9° off, where the gyro held the heading to 0.2°,
+                                     # the gyro then kept there); the wider window stays the search's
+                                     # so that a pose turned a little and as good makes a match ambiguous
     reloc_yaw_step: float = 0.02     # rad, its heading step ...
     reloc_xy_cells: int = 2          # ... and translation step (cells); the best is then refined
     reloc_points: int = 160          # end points it scores (evenly subsampled from the recent scans')
@@ -86,7 +90,7 @@ class MatcherConfig:
             raise ParamError(f"matcher parameter 'reloc_min_facing' must be in [0, 1], got {self.reloc_min_facing!r}")
         if not 0 <= self.reloc_min_inliers <= 1:
             raise ParamError(f"matcher parameter 'reloc_min_inliers' must be in [0, 1], got {self.reloc_min_inliers!r}")
-        for name in ("reloc_xy", "reloc_yaw", "reloc_yaw_gyro", "reloc_yaw_step", "reloc_distinct_xy", "reloc_distinct_yaw",
+        for name in ("reloc_xy", "reloc_yaw", "reloc_yaw_gyro", "reloc_turn_gyro", "reloc_yaw_step", "reloc_distinct_xy", "reloc_distinct_yaw",
                      "reloc_xy_cells"):
             if not getattr(self, name) > 0:
                 raise ParamError(f"matcher parameter '{name}' must be > 0, got {getattr(self, name)!r}")
@@ -289,6 +293,9 @@ class CorrelativeMatcher:
         bx, by, bt = self._refine_points(win, guess, (bx, by, bt), direction_bin(guess[2] + bt + beam),
                                          cfg.reloc_xy_cells * win.res, cfg.reloc_yaw_step, cfg.fine_steps + 1)
         found = (guess[0] + bx, guess[1] + by, wrap_angle(guess[2] + bt))
+        if gyro and abs(bt) > cfg.reloc_turn_gyro:
+            return RelocResult(guess, False, f"the best pose is {math.degrees(bt):+.1f}° off the gyro's heading "
+                                             f"(> {math.degrees(cfg.reloc_turn_gyro):.1f}°)", top, runner, n_in / px.size)
         on_map = self._on_map(win, found, direction_bin(found[2] + beam))
         facing_share = 0.0
         if on_map.any():   # which way the surfaces face, in a window just around the end points at the pose found
