@@ -27,8 +27,8 @@ last scan and takes only the translation from the wheels, whose heading is what 
 slip turns the odometry; a gyro's bias turns it by a few hundredths of a degree a minute), as
 Cartographer's TurtleBot3 configuration (``use_imu_data``) and the robot's own firmware do; a match
 may then move the heading only a little off the gyro's (``prior_yaw_gyro``), and a relocalization
-search it only within ``reloc_yaw_gyro`` and its position within a window that grows more slowly with
-the distance lost (``reloc_growth_gyro``).
+search it only within ``reloc_yaw_gyro`` (and turn it at most ``reloc_turn_gyro``) and its position
+within a window that grows more slowly with the distance lost (``reloc_growth_gyro``).
 """
 from __future__ import annotations
 
