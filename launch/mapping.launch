@@ -18,6 +18,7 @@
   <arg name="correct" default="$(eval not ground_truth)" doc="scan-to-map pose correction (false: insert scans at the raw odometry pose)"/>
   <arg name="relocalize" default="true" doc="a robot without a trusted scan match is lost: its scans go in provisionally until the mapper relocalizes it against the map (false: every scan is mapped at its matched pose)"/>
   <arg name="odom_noise" default="0.0" doc="simulator odometry noise: std of the relative error of each wheel increment, e.g. 0.05"/>
+  <arg name="mapper_params" default="" doc="a YAML file of the mapper's parameters (its MapperConfig fields; matcher: {...} the scan matcher's); the args correct, relocalize and imu override it; an unknown key stops the mapper"/>
   <arg name="imu" default="true" doc="the mapper turns its predictions by each robot's gyro (/rX/imu) instead of its wheels (false: by the wheels, as without an IMU)"/>
   <arg name="rtf" default="1.0" doc="simulator real-time factor; 0 = as fast as possible, in lockstep with the planners"/>
   <arg name="seed" default="0" doc="simulator noise seed"/>
@@ -46,6 +47,7 @@
         args="$(arg fleet) --launch $(find path_planning)/launch/mapping.launch world:='$(arg world)' rtf:=$(arg rtf) seed_sim:=$(arg seed) odom_noise:=$(arg odom_noise) await_mapper:=true serve_map:=false map_tf:=$(arg map_tf) planners:='$(arg planners)' goals:=false algorithm:=$(arg algorithm) obstacles:=none map_source:=map allow_unknown:=true run_id:=mapping $(arg args)"/>
 
   <node pkg="path_planning" type="mapper" name="mapper" output="screen">
+    <rosparam if="$(eval mapper_params != '')" command="load" file="$(arg mapper_params)"/>
     <rosparam if="$(eval robots != '')" param="robots" subst_value="true">$(arg robots)</rosparam>
     <param name="correct" value="$(arg correct)"/>
     <param name="relocalize" value="$(arg relocalize)"/>

@@ -1,6 +1,7 @@
 """The mapper's trust and relocalization: a robot whose scans see nothing to match against keeps its
 scans provisional, and a wide correlative search puts them back where they belong."""
 import math
+import re
 
 import numpy as np
 import pytest
@@ -186,6 +187,50 @@ def test_mapper_parameters_are_checked():
         MatcherConfig(reloc_min_constraint=0.6)
     with pytest.raises(ParamError, match="reloc_min_facing"):
         MatcherConfig(reloc_min_facing=1.5)
+
+
+def test_mapper_parameters_come_from_a_dict_with_every_key_checked():
+    """The mapper node's rosparams (a YAML file's) become a MapperConfig: nested dicts for the matcher
+    and the grid, numbers typed, a misspelt key refused with a did-you-mean, not ignored."""
+    cfg = MapperConfig.from_dict({"reloc_growth_gyro": 0, "trusted_points": 20.0, "relocalize": False,
+                                  "matcher": {"reloc_turn_gyro": 0.01}, "grid": {"origin": [-5, -5], "width": 200}})
+    assert cfg.reloc_growth_gyro == 0.0 and cfg.trusted_points == 20 and isinstance(cfg.trusted_points, int)
+    assert cfg.matcher.reloc_turn_gyro == 0.01 and cfg.matcher.reloc_yaw_gyro == MatcherConfig().reloc_yaw_gyro
+    assert cfg.grid.origin == (-5.0, -5.0) and cfg.grid.width == 200 and not cfg.relocalize
+    assert MapperConfig.from_dict({}) == MapperConfig()
+    for bad, message in [({"reloc_groth": 0.1}, "unknown parameter '~reloc_groth'; did you mean '~reloc_growth'"),
+                         ({"matcher": {"reloc_yaw_gyr": 0.1}}, "did you mean '~matcher.reloc_yaw_gyro'"),
+                         ({"matcher": 0.1}, "~matcher=0.1 must be a dict"),
+                         ({"trusted_points": 20.5}, "~trusted_points=20.5 must be an integer"),
+                         ({"relocalize": "false"}, "~relocalize='false' must be true or false"),
+                         ({"grid": {"origin": [0]}}, "~grid.origin=.* must be a list of 2 numbers"),
+                         ({"lost_warning_every": 0}, "lost_warning_every")]:
+        with pytest.raises(ParamError, match=message):
+            MapperConfig.from_dict(bad, prefix="~")
+
+
+def test_a_turn_limit_beyond_the_search_window_is_refused():
+    with pytest.raises(ParamError, match="'reloc_turn_gyro' .* must not exceed 'reloc_yaw_gyro'"):
+        MatcherConfig(reloc_turn_gyro=0.06)
+
+
+def test_a_robot_that_stays_lost_is_warned_of_with_why_it_is_not_relocalized():
+    """Every ``lost_warning_every`` m lost, a warning names the refusals so far and the last one's
+    reason: a robot that never relocalizes is never silent (one ran lost for 230 s with one warning)."""
+    world, scans = _blind_scans()
+    warnings = []
+    mapper = MultiRobotMapper(MapperConfig(grid=SMALL, lost_warning_every=0.3), warn=warnings.append)
+    mapper.add_robot("a")
+    for s in scans:
+        mapper.add_scan("a", s.odom_pose, s.ranges, s.angles, s.range_min, s.range_max)
+    still = [w for w in warnings if "still lost" in w]
+    assert len(still) >= 2, warnings
+    assert all(re.search(r"\d+ relocalizations? refused, the last because 0 usable end points \(< 40\)", w)
+               for w in still), still
+    lost_at = next(i for i, w in enumerate(warnings) if "provisional until" in w)
+    found_at = next(i for i, w in enumerate(warnings) if "relocalized after" in w)
+    assert all(lost_at < warnings.index(w) < found_at for w in still), warnings
+    assert not any("still lost" in w for w in _blind_drive(relocalize=True)[2])   # 10 m: not for 1.2 m lost
 
 
 def test_with_a_gyro_the_relocalization_searches_only_near_the_gyro_heading():

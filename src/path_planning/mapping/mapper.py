@@ -34,8 +34,8 @@ from __future__ import annotations
 
 import logging
 import math
-from dataclasses import dataclass, field
-from typing import Callable, Dict, Optional, Sequence
+from dataclasses import dataclass, field, fields, is_dataclass
+from typing import Any, Callable, Dict, Mapping, Optional, Sequence
 
 import numpy as np
 
@@ -43,6 +43,7 @@ from path_planning.geometry import Pose, compose, inverse, wrap_angle
 from path_planning.mapping.grid import GridSpec, LogOddsGrid, SensorModel
 from path_planning.errors import ParamError
 from path_planning.mapping.matcher import CorrelativeMatcher, MatchResult, MatcherConfig
+from path_planning.paramspec import check_number, reject_unknown
 
 
 @dataclass(frozen=True)
@@ -66,6 +67,8 @@ class MapperConfig:
                                      # let a robot lost 46 m relocalize 2.5 m off, onto the wrong walls) ...
     reloc_max_xy: float = 2.0        # ... up to this half width (odometry drifts with the distance)
     max_provisional_scans: int = 5000  # a robot lost this long (17 min of 5 Hz scans) keeps its scans as they are
+    lost_warning_every: float = 10.0  # m driven lost between warnings that it is still lost, naming why
+                                      # its last relocalization was refused
     grid: GridSpec = GridSpec()
     model: SensorModel = SensorModel()
     matcher: MatcherConfig = MatcherConfig()
@@ -77,11 +80,20 @@ class MapperConfig:
         for name in ("reloc_scans", "reloc_every", "max_provisional_scans"):
             if not getattr(self, name) >= 1:
                 raise ParamError(f"mapper parameter '{name}' must be >= 1, got {getattr(self, name)!r}")
-        for name in ("reloc_growth", "reloc_growth_gyro", "reloc_max_xy"):
+        for name in ("reloc_growth", "reloc_growth_gyro", "reloc_max_xy", "lost_warning_every"):
             if not (math.isfinite(getattr(self, name)) and getattr(self, name) >= 0):
                 raise ParamError(f"mapper parameter '{name}' must be a number >= 0, got {getattr(self, name)!r}")
         if not self.trusted_points >= 1:
             raise ParamError(f"mapper parameter 'trusted_points' must be >= 1, got {self.trusted_points!r}")
+        if not self.lost_warning_every > 0:
+            raise ParamError(f"mapper parameter 'lost_warning_every' must be > 0 m, got {self.lost_warning_every!r}")
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any], prefix: str = "") -> "MapperConfig":
+        """From a (rosparam) dict: this class's fields, ``matcher``, ``grid`` and ``model`` as nested
+        dicts of theirs; an unknown key is an error with a did-you-mean, a value of the wrong type an
+        error naming it."""
+        return _from_dict(cls, data, prefix)
 
     def reloc_reach(self, lost_distance: float, gyro: bool) -> float:
         """The relocalization window's half width (m) for a robot lost ``lost_distance`` m: it grows
@@ -89,6 +101,30 @@ class MapperConfig:
         from the matcher's ``reloc_xy`` up to ``reloc_max_xy``."""
         growth = self.reloc_growth_gyro if gyro else self.reloc_growth
         return min(max(self.matcher.reloc_xy, growth * lost_distance), max(self.reloc_max_xy, self.matcher.reloc_xy))
+
+
+def _from_dict(cls, data: Mapping[str, Any], prefix: str):
+    """``cls`` (a config dataclass) from ``data``, each value checked against its default's type."""
+    if not isinstance(data, Mapping):
+        raise ParamError(f"{prefix.rstrip('.') or 'the mapper parameters'}={data!r} must be a dict")
+    defaults = cls()
+    reject_unknown(data, [f.name for f in fields(cls)], prefix)
+    values = {}
+    for key, value in data.items():
+        default, name = getattr(defaults, key), f"{prefix}{key}"
+        if is_dataclass(default):
+            values[key] = _from_dict(type(default), value, f"{prefix}{key}.")
+        elif isinstance(default, bool):
+            if not isinstance(value, bool):
+                raise ParamError(f"{name}={value!r} must be true or false")
+            values[key] = value
+        elif isinstance(default, tuple):
+            if not isinstance(value, (list, tuple)) or len(value) != len(default):
+                raise ParamError(f"{name}={value!r} must be a list of {len(default)} numbers")
+            values[key] = tuple(check_number(f"{name}[{i}]", v) for i, v in enumerate(value))
+        else:
+            values[key] = check_number(name, value, integer=isinstance(default, int))
+    return cls(**values)
 
 
 @dataclass
@@ -109,6 +145,9 @@ class RobotTrack:
     lost: bool = False                      # its scans since are provisional
     lost_distance: float = 0.0              # m of odometry since it got lost
     relocalizations: int = 0
+    refusals: int = 0                       # relocalizations refused since it got lost ...
+    last_refusal: str = ""                  # ... and why the last one was
+    lost_warned: float = 0.0                # m lost at the last warning that it still was
     anchor: Optional[LogOddsGrid] = None    # while lost: the map without its provisional scans
     lost_log: list = field(default_factory=list)  # while lost, per scan: (pose, untrusted, end points, ranges,
                                                   # angles, range_min, range_max)
@@ -188,6 +227,10 @@ class MultiRobotMapper:
             t.lost_log.append((pose, t.untrusted, self.matcher.end_points(*scan, t.scan_offset)) + scan)
             if (len(t.lost_log) - 1) % cfg.reloc_every == 0:
                 pose = self._relocalize(t, pose, gyro=heading is not None)
+            if t.lost and t.lost_distance >= t.lost_warned + cfg.lost_warning_every:
+                t.lost_warned = t.lost_distance
+                self.warn(f"mapper: {t.name} still lost after {t.lost_distance:.1f} m: {t.refusals} relocalization"
+                          f"{'' if t.refusals == 1 else 's'} refused" + (f", the last because {t.last_refusal}" if t.refusals else ""))
             if t.lost and len(t.lost_log) >= cfg.max_provisional_scans:
                 self.warn(f"mapper: {t.name} lost for {t.lost_distance:.1f} m without relocalizing: its "
                           f"{len(t.lost_log)} provisional scans stay in the map as they were matched")
@@ -243,6 +286,7 @@ class MultiRobotMapper:
         reloc = self.matcher.relocalize(t.anchor, pose, np.concatenate(xs), np.concatenate(ys), np.concatenate(bs),
                                         np.concatenate(fs), self.config.reloc_reach(t.lost_distance, gyro), gyro)
         if not reloc:
+            t.refusals, t.last_refusal = t.refusals + 1, reloc.reason
             return pose
         found = reloc.pose
         refined = self.matcher.match(t.anchor, found, *t.lost_log[-1][3:], t.scan_offset,  # the last scan, finer
@@ -281,6 +325,7 @@ class MultiRobotMapper:
     @staticmethod
     def _found(t: RobotTrack) -> None:
         t.lost, t.untrusted, t.lost_distance, t.anchor, t.lost_log = False, 0.0, 0.0, None, []
+        t.refusals, t.last_refusal, t.lost_warned = 0, "", 0.0
 
     def _drop_other_robots(self, name: str, pose: Pose, ranges: np.ndarray, angles: np.ndarray) -> np.ndarray:
         others = [t.pose for n, t in self.robots.items() if n != name and t.pose is not None]

@@ -94,6 +94,9 @@ class MatcherConfig:
                      "reloc_xy_cells"):
             if not getattr(self, name) > 0:
                 raise ParamError(f"matcher parameter '{name}' must be > 0, got {getattr(self, name)!r}")
+        if self.reloc_turn_gyro > self.reloc_yaw_gyro:
+            raise ParamError(f"matcher parameter 'reloc_turn_gyro' ({self.reloc_turn_gyro!r} rad) must not exceed "
+                             f"'reloc_yaw_gyro' ({self.reloc_yaw_gyro!r} rad): no pose is searched farther off")
 
     def prior_widths(self, motion: Sequence[float], gyro: bool = False) -> Tuple[float, float]:
         """Prior stds (m, rad) after moving ``motion`` = (distance m, |turn| rad) since the last scan;

@@ -7,9 +7,12 @@ base pose, per scan) and, with ``~publish_tf``, the corrected ``map → <robot>/
 ``~pose_frame`` map takes each scan's pose from tf ``map → scan`` (the simulator's ground truth) in
 place of odometry: mapping with known poses. ``~missing_data_ray_length`` (m, default 0): a beam
 that returned nothing clears that far (open space becomes known; exploration needs it).
-``~relocalize`` and ``~max_untrusted_distance``: :class:`MapperConfig`'s (a robot without a trusted
-match for that distance is lost: its scans go in provisionally until it relocalizes against the map
-without them; the mapper logs both as warnings). ``~use_imu`` (default true): the heading of
+Every other private parameter is a :class:`MapperConfig` field, ``~matcher``, ``~grid`` and
+``~model`` dicts of its nested ones (mapping.launch's ``mapper_params:=FILE.yaml`` loads them; an
+unknown key stops the node with a did-you-mean), e.g. ``~relocalize`` and ``~max_untrusted_distance``
+(a robot without a trusted match for that distance is lost: its scans go in provisionally until it
+relocalizes against the map without them; the mapper logs both, and every ``lost_warning_every`` m it
+is still lost, as warnings). ``~use_imu`` (default true): the heading of
 ``/<robot>/imu`` (sensor_msgs/Imu, a TurtleBot3's gyro) at each scan's stamp turns the prediction
 in place of the wheels' (:class:`MultiRobotMapper`); a robot whose IMU says nothing by its first scans
 is mapped on its wheels alone, with a warning naming it.
@@ -27,6 +30,7 @@ import math
 import sys
 import threading
 import time
+from dataclasses import fields
 
 import numpy as np
 import rospy
@@ -45,8 +49,14 @@ from path_planning.ros.conversions import pose2d_of, set_yaw
 from path_planning.ros.fleet_peers import fleet_names
 from path_planning.ros.map_msgs import metadata, to_msg
 from path_planning.ros.faults import init_node
+from path_planning.paramspec import reject_unknown
 
 TF_WAIT = 0.5   # s of wall time a scan waits for its transform (and its IMU heading)
+# the node's own parameters; every other private parameter is a MapperConfig field (matcher, grid and
+# model as nested dicts)
+NODE_KEYS = {"robots", "map_frame", "publish_tf", "map_update_interval", "pose_frame", "missing_data_ray_length",
+             "use_imu"}
+CONFIG_KEYS = {f.name for f in fields(MapperConfig)}
 
 
 def _flag(value, name: str = "~relocalize") -> bool:
@@ -60,12 +70,17 @@ class MapperNode:
     """Messages in, :class:`MultiRobotMapper` calls, messages out."""
 
     def __init__(self):
-        self.robots = fleet_names()
-        self.map_frame = rospy.get_param("~map_frame", "map")
-        self.publish_tf = bool(rospy.get_param("~publish_tf", True))
-        self.interval = float(rospy.get_param("~map_update_interval", 2.0))
-        correct = bool(rospy.get_param("~correct", True))
-        self.pose_frame = str(rospy.get_param("~pose_frame", "odom"))
+        raw = dict(rospy.get_param("~", {}))
+        node = {k: raw.pop(k) for k in NODE_KEYS if k in raw}
+        unknown = {k: v for k, v in raw.items() if k not in CONFIG_KEYS}
+        reject_unknown(unknown, NODE_KEYS | CONFIG_KEYS, "~")
+        if "missing_ray_length" in raw:
+            raise ParamError("~missing_ray_length: set ~missing_data_ray_length (gmapping's name) instead")
+        self.robots = [str(r) for r in node["robots"]] if node.get("robots") not in (None, "", []) else fleet_names()
+        self.map_frame = str(node.get("map_frame", "map"))
+        self.publish_tf = _flag(node.get("publish_tf", True), "~publish_tf")
+        self.interval = float(node.get("map_update_interval", 2.0))
+        self.pose_frame = str(node.get("pose_frame", "odom"))
         if self.pose_frame not in ("odom", "map"):
             raise ParamError(f"~pose_frame must be odom (wheel odometry) or map (the simulator's ground truth), "
                              f"got {self.pose_frame!r}")
@@ -73,20 +88,14 @@ class MapperNode:
             raise ParamError(f"~robots must be a non-empty list of robot names, got {self.robots!r}")
         if not self.interval > 0:
             raise ParamError(f"~map_update_interval must be > 0 s, got {self.interval}")
-        missing = float(rospy.get_param("~missing_data_ray_length", 0.0))
+        missing = float(node.get("missing_data_ray_length", 0.0))
         if not (math.isfinite(missing) and missing >= 0):
             raise ParamError(f"~missing_data_ray_length must be a finite number >= 0 m, got {missing}")
-        defaults = MapperConfig()
-        try:
-            config = MapperConfig(correct=correct, missing_ray_length=missing,
-                                  relocalize=_flag(rospy.get_param("~relocalize", defaults.relocalize)),
-                                  max_untrusted_distance=float(rospy.get_param("~max_untrusted_distance",
-                                                                               defaults.max_untrusted_distance)))
-        except (TypeError, ValueError) as exc:
-            raise ParamError(f"mapper parameter: {exc}") from None
+        config = MapperConfig.from_dict(dict(raw, missing_ray_length=missing), prefix="~")
+        correct = config.correct
         self.mapper = MultiRobotMapper(config, warn=rospy.logwarn)
         self.lock = threading.Lock()
-        self.use_imu = _flag(rospy.get_param("~use_imu", True), "~use_imu")
+        self.use_imu = _flag(node.get("use_imu", True), "~use_imu")
         self.imu = {r: Headings() for r in self.robots}
         self.imu_lock = threading.Lock()   # not self.lock: a relocalization holds that for seconds
         self.no_imu = set()   # robots warned of: nothing on their IMU topic
