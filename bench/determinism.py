@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """Determinism in sim time: the same seeded fleet run (params/fleet.yaml, the thesis's two robots,
 rtf:=0) once as the host is, once with two CPU-burning processes beside it. Prints each robot's
-arrival, contacts, driven distance and the sim time it set off at (its final result's time less its
-driving time: up to a second of settling at the goal is included) for both runs, and whether they
+arrival, contacts, driven distance and the sim time it set off at (when its planner's status first
+says it drives) for both runs, and whether they
 agree (same arrivals and contact counts, driven distances within 5 %, set off within 1 s).
 
     source env.sh && python3 bench/determinism.py [--fleet params/fleet.yaml] [--burners 2] [ARG:=VALUE ...]
@@ -25,17 +25,27 @@ sys.path.insert(0, HERE)
 from fleet_rtf import free_port  # noqa: E402  (bench/fleet_rtf.py)
 
 COLLECT = """
-import json, sys, time, rospy
+import json, sys, time, rosgraph, rospy
 from std_msgs.msg import String
-rospy.init_node('determinism_probe', disable_signals=True)
-while not rospy.has_param('/fleet/robots'): time.sleep(0.1)
-robots, res = rospy.get_param('/fleet/robots'), {}
+master = rosgraph.Master('/determinism_probe')
+def has(key):
+    try:
+        return master.hasParam(key)
+    except OSError:   # the master is not up yet
+        return False
+while not (has('/fleet/robots') and has('/use_sim_time')): time.sleep(0.1)
+rospy.init_node('determinism_probe', disable_signals=True)   # after /use_sim_time: rospy.get_time() is sim time
+robots, res, set_off = rospy.get_param('/fleet/robots'), {}, {}
 def on(msg, r):
     d = json.loads(msg.data)
     if d.get('final'):
-        res[r] = d
-        d['set_off'] = rospy.get_time() - (d.get('drive_time_s') or 0.0)   # sim time it set off (+ settling)
-for r in robots: rospy.Subscriber('/%s/planner/result' % r, String, on, callback_args=r)
+        res[r] = dict(d, set_off=set_off.get(r))
+def on_status(msg, r):   # the sim time its planner first said it drives (the simulator holds for it then)
+    if not json.loads(msg.data)['parked']:
+        set_off.setdefault(r, rospy.get_time())
+for r in robots:
+    rospy.Subscriber('/%s/planner/result' % r, String, on, callback_args=r)
+    rospy.Subscriber('/%s/planner/status' % r, String, on_status, callback_args=r)
 deadline = time.time() + float(sys.argv[1])
 while time.time() < deadline and not all(res.get(r, {}).get('arrived') for r in robots): time.sleep(0.2)
 time.sleep(1.0)

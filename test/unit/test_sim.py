@@ -37,13 +37,17 @@ def test_straight_line_odometry_and_truth():
         assert abs(sim.truth("r1").pose.y) < 0.01
 
 
-def test_rotation_in_place():
+@pytest.mark.parametrize("w", [0.5, 1.0, 2.84, -1.0])
+def test_rotation_in_place(w):
+    """Half a turn in place at the Burger's rates: the heading within 3 %, the centre within 2 cm of
+    where it was (the tyres' line contacts scrub: pybullet's friction cone drifts 0.3-1.9 cm over
+    these rates, the friction pyramid 0.6-1.8 cm)."""
     with make([RobotSpec("r1", -1.0, 0.0, 0.0)]) as sim:
-        sim.run(math.pi, {"r1": (0.0, 1.0)})
+        sim.run(math.pi / abs(w), {"r1": (0.0, w)})
         sim.run(0.5, {"r1": (0.0, 0.0)})
         for pose in (sim.truth("r1").pose, sim.odometry("r1").pose):
             assert abs(pose.yaw) == pytest.approx(math.pi, rel=0.03)
-            assert dist(pose, Pose2D(-1.0, 0.0, 0.0)) < 0.01  # turned about its centre
+            assert dist(pose, Pose2D(-1.0, 0.0, 0.0)) < 0.02  # turned about its centre
 
 
 def test_commands_are_saturated_to_the_burger_limits():

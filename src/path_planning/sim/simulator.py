@@ -209,7 +209,8 @@ class Simulator:
         pb.resetSimulation(physicsClientId=c)
         pb.setGravity(0, 0, -9.81, physicsClientId=c)
         pb.setPhysicsEngineParameter(fixedTimeStep=params.dt, numSolverIterations=params.solver_iterations,
-                                     deterministicOverlappingPairs=1, physicsClientId=c)
+                                     enableConeFriction=int(params.cone_friction), deterministicOverlappingPairs=1,
+                                     physicsClientId=c)
         if params.gui:
             pb.configureDebugVisualizer(pb.COV_ENABLE_GUI, 0, physicsClientId=c)
         plane = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=c)
