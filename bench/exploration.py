@@ -111,10 +111,12 @@ def read_log(name, wfile, spawns, region, robots, noise, port, out_prefix, max_t
 
 
 def outcome(mapname, log, wall):
-    """(map name, sim s to finish, wall s, max_time reached, blacklisted goals) of a run's log."""
+    """(map name, sim s to finish, wall s, max_time reached, blacklisted goals, the robots the mapper
+    had lost at the end) of a run's log."""
     m = re.search(r"exploration finished after (\d+) s of sim time", log)
     sim = float(m.group(1)) if m else float("nan")
-    return mapname, sim, wall, "~max_time" in log, log.count("blacklisted")
+    m = re.search(r"the map is saved while the mapper has lost (.*?): the walls", log)
+    return mapname, sim, wall, "~max_time" in log, log.count("blacklisted"), m.group(1) if m else ""
 
 
 def main():
@@ -156,8 +158,8 @@ def main():
           f"explored = known share of the free area reachable from the spawns; noise runs: odom_noise {a.noise} "
           f"(seed {a.seed}) with scan-to-map correction")
     print(f"{'world':<17} {'robots':>6} {'poses':<16} {'sim s':>7} {'wall s':>7} {'F1':>6} {'prec':>6} "
-          f"{'recall':>6} {'explored':>8} {'blacklist':>9}")
-    for (name, wfile, spawns, region, robots, noise), (mapname, sim, wall, maxed, black) in zip(jobs, results):
+          f"{'recall':>6} {'explored':>8} {'blacklist':>9}  lost at the end")
+    for (name, wfile, spawns, region, robots, noise), (mapname, sim, wall, maxed, black, lost) in zip(jobs, results):
         world = load_world(wfile)
         try:
             grid = load_map(mapname + ".yaml")
@@ -169,7 +171,7 @@ def main():
         explored = float((ref & (grid.data >= 0)).sum()) / max(int(ref.sum()), 1)
         poses = "noise+correct" if noise else "ground truth"
         print(f"{name:<17} {len(robots):>6} {poses:<16} {sim:7.0f} {wall:7.0f} {q.f1:6.3f} {q.precision:6.3f} "
-              f"{q.recall:6.3f} {100 * explored:7.1f}% {black:>9}" + ("  (max_time reached)" if maxed else ""))
+              f"{q.recall:6.3f} {100 * explored:7.1f}% {black:>9}  {lost or '-'}" + ("  (max_time reached)" if maxed else ""))
         if a.png:
             render(grid, world, f"{a.png}_{name}_{len(robots)}r_{'noise' if noise else 'truth'}.png",
                    f"{name}, {len(robots)} robot(s), {poses}: {sim:.0f} s sim, F1 {q.f1:.3f}, "

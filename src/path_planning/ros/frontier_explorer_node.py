@@ -10,7 +10,8 @@ reached (a frontier left where a robot stood cannot be seen from there); a robot
 explored on the way is sent to the next one; a robot whose move_base server left (its planner
 died) gets no goals until it is back, and its goal goes to the others. When no frontier is left
 (on two successive maps), the robots stop, the map is saved to ``~map_file`` (map_saver format)
-and the node exits; after ``~max_time`` s it stops regardless, saying what was left. No new map for
+and the node exits (with a warning naming any robot the package's mapper has lost then, from
+``/mapper/scans``); after ``~max_time`` s it stops regardless, saying what was left. No new map for
 ``~map_timeout`` s of sim time (the mapper stopped or died) ends the exploration unfinished: an
 error, the robots stopped, no map saved, exit status 1; so does a map that cannot be saved.
 
@@ -21,6 +22,7 @@ Frontier parameters (private, all optional): ``~potential_scale``, ``~gain_scale
 from __future__ import annotations
 
 import difflib
+import json
 import math
 import sys
 import threading
@@ -34,6 +36,7 @@ import tf2_ros
 from actionlib_msgs.msg import GoalStatus
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
+from std_msgs.msg import String
 
 from path_planning.errors import ParamError, PathPlanningError, report
 from path_planning.mapping.frontiers import FrontierMap, FrontierParams, assign, frontier_near, open_frontiers
@@ -117,6 +120,8 @@ class FrontierExplorerNode:
         self.start = None
         rospy.Subscriber(str(raw.get("map_topic", "/map")), OccupancyGridMsg, self.on_map, queue_size=1,
                          buff_size=1 << 24)
+        self.mapper_state = {}           # the package's mapper's /mapper/scans (none with another mapper)
+        rospy.Subscriber("/mapper/scans", String, self.on_mapper_state, queue_size=1)
         self.robots = {}
         for r in names:
             c = GoalClient(f"/{r}/move_base", MoveBaseAction)
@@ -269,6 +274,17 @@ class FrontierExplorerNode:
             if s.goal is not None:
                 s.client.cancel_goal()
 
+    def on_mapper_state(self, msg: String) -> None:
+        try:
+            self.mapper_state = json.loads(msg.data)
+        except ValueError:
+            rospy.logwarn("explorer: /mapper/scans is not JSON: %.80s", msg.data)
+
+    def lost_robots(self) -> List[str]:
+        """The robots the mapper had lost at its last map, with how far each drove since."""
+        return [f"{r} ({st.get('lost_distance', 0.0):.1f} m)" for r, st in sorted(self.mapper_state.items())
+                if isinstance(st, dict) and st.get("lost")]
+
     def finish(self, fmap: FrontierMap) -> None:
         self.stop()
         known = int((fmap.free | (fmap.grid.data >= 65)).sum()) * fmap.res ** 2
@@ -276,6 +292,10 @@ class FrontierExplorerNode:
                       "blacklisted, %d frontiers without a reachable goal", rospy.get_time() - self.start, known,
                       ", ".join(f"{s.name} {s.goals} goals" for s in self.robots.values()), len(self.blacklist),
                       len(fmap.unreachable))
+        lost = self.lost_robots()
+        if lost:
+            rospy.logwarn("explorer: the map is saved while the mapper has lost %s: the walls mapped since "
+                          "are at poses it could not check against the map", ", ".join(lost))
         if self.map_file and not save_map_file(fmap.grid, self.map_file, "explorer"):
             self.failed = True   # the map the run was for is lost: exit 1
         rospy.signal_shutdown("exploration finished")

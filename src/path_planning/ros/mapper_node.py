@@ -21,7 +21,9 @@ mapped or skipped; stamp 0 once it listens to the scans and as its first scan co
 at rtf 0 waits for it before the next scan, so none is dropped while the mapper is busy. Scans it missed (a gap of more than one ``scan_time`` between stamps) and
 skipped (no transform) are warnings; latched ``~scans`` (std_msgs/String, JSON, with each /map):
 per robot the scans ``mapped``, ``missed``, ``skipped`` and turned without an IMU sample (``no_imu``)
-so far and the stamp of the ``first``.
+so far, the stamp of the ``first``, whether the mapper has it ``lost`` now (``lost_distance`` m driven
+since) and its ``relocalizations`` so far (the frontier explorer warns of a map saved while a robot
+is lost).
 """
 from __future__ import annotations
 
@@ -257,6 +259,9 @@ class MapperNode:
             grid = self.mapper.grid.to_grid(self.map_frame)
             self.dirty = False
             tracks = {n: (t.accepted, t.scans) for n, t in self.mapper.robots.items()}
+            for n, t in self.mapper.robots.items():
+                self.counts[n].update(lost=t.lost, lost_distance=round(t.lost_distance, 2),
+                                      relocalizations=t.relocalizations)
             counts = json.dumps(self.counts, sort_keys=True)
         stamp = rospy.Time.now()
         self.counts_pub.publish(String(counts))
