@@ -86,18 +86,25 @@ class ExplorationFaultsTest(unittest.TestCase):
     def test_a_robot_the_mapper_never_relocalizes_is_named_until_the_map_is_saved(self):
         """A mapper told to trust no match and to refuse every relocalization (mapper_params:=, the
         user's file) has the robots lost from their first half metre: it says so every 0.3 m lost with
-        the reason, and the explorer, saving the map at max_time, names the lost robots (exit 0: the
-        map is there, the warning says what to doubt)."""
+        the reason; after 1 m lost (return_when_lost:=1) the explorer sends each back to its first
+        scan's pose, once, then lets it explore on; saving the map at max_time, it names the lost
+        robots (exit 0: the map is there, the warning says what to doubt)."""
         params = os.path.join(self.folder, "mapper.yaml")
         with open(params, "w") as f:
             f.write("trusted_points: 100000\nlost_warning_every: 0.3\nmatcher: {reloc_min_points: 100000}\n")
         map_file = os.path.join(self.folder, "map")
-        out = self.finish(self.start("max_time:=25", f"map_file:={map_file}", f"mapper_params:={params}"), 200)
+        out = self.finish(self.start("max_time:=40", f"map_file:={map_file}", f"mapper_params:={params}",
+                                     "return_when_lost:=1.0"), 240)
         still = [msg for name, _, msg in self.logs if name == "/mapper" and "still lost after" in msg]
         self.assertTrue(still, out[-3000:])
         self.assertIn("refused, the last because", still[-1])
         self.assertIn("usable end points (< 100000)", still[-1])
         self.assertRegex(out, r"the map is saved while the mapper has lost r\d \(\d+\.\d m\)")
+        said = [msg for name, _, msg in self.logs if name == "/explorer"]
+        back = [m for m in said if "lost by the mapper for" in m and "to relocalize there" in m]
+        self.assertTrue(back, said[-10:])
+        self.assertLessEqual(len(back), 2, back)   # once per robot and loss: it never relocalizes here
+        self.assertTrue([m for m in said if "way back to" in m and "still lost: exploring again" in m], said[-10:])
         self.assertTrue(os.path.exists(map_file + ".yaml"), out[-3000:])
         self.assertNotEqual(explorer_exit(out), 1, out[-3000:])
 

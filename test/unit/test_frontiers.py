@@ -5,7 +5,9 @@ import numpy as np
 import pytest
 
 from path_planning.mapio import OccupancyGrid
-from path_planning.mapping.frontiers import FrontierMap, FrontierParams, assign, frontier_near, open_frontiers
+from path_planning.errors import ParamError
+from path_planning.mapping.frontiers import (FrontierMap, FrontierParams, assign, frontier_near, open_frontiers,
+                                             return_goal)
 
 RES = 0.1
 
@@ -124,3 +126,20 @@ def test_a_robot_outside_the_region_still_reaches_the_frontiers_inside():
     fm = FrontierMap(corridor_map(), {"r1": (1.5, 1.0)}, FrontierParams(region=(2.0, 6.0, 0.0, 2.0)))
     assert fm.start_cells["r1"] is not None and len(fm.frontiers) == 1
     assert fm.frontiers[0].goal[0] >= 2.0
+
+
+def test_a_robot_lost_for_long_is_sent_back_once_per_loss():
+    """The mapper's ~scans entry says lost, how far and where the last trusted match was: after
+    ``return_when_lost`` m the robot goes back there, once per loss; never when found or disabled."""
+    p = FrontierParams(return_when_lost=8.0)
+    lost = {"lost": True, "lost_distance": 9.0, "losses": 2, "trusted_pose": [1.5, -2.0]}
+    assert return_goal(lost, p, None) == (1.5, -2.0)
+    assert return_goal(lost, p, 1) == (1.5, -2.0)           # sent back for an earlier loss
+    assert return_goal(lost, p, 2) is None                  # already sent back for this one
+    assert return_goal(dict(lost, lost_distance=7.9), p, None) is None
+    assert return_goal(dict(lost, lost=False), p, None) is None
+    assert return_goal(dict(lost, trusted_pose=None), p, None) is None   # never trusted: nowhere to go
+    assert return_goal(None, p, None) is None               # another mapper: no ~scans
+    assert return_goal(lost, FrontierParams(return_when_lost=0.0), None) is None
+    with pytest.raises(ParamError, match="return_when_lost"):
+        FrontierParams(return_when_lost=-1.0)

@@ -220,9 +220,15 @@ def test_a_robot_that_stays_lost_is_warned_of_with_why_it_is_not_relocalized():
     world, scans = _blind_scans()
     warnings = []
     mapper = MultiRobotMapper(MapperConfig(grid=SMALL, lost_warning_every=0.3), warn=warnings.append)
-    mapper.add_robot("a")
-    for s in scans:
+    t = mapper.add_robot("a")
+    trusted_when_lost = None
+    for k, s in enumerate(scans):
         mapper.add_scan("a", s.odom_pose, s.ranges, s.angles, s.range_min, s.range_max)
+        if t.lost and trusted_when_lost is None:
+            trusted_when_lost = t.trusted_pose
+    # where its scans last matched the map (the explorer's way back): the last scan before the blind stretch
+    assert math.dist(trusted_when_lost[:2], scans[24].truth[:2]) < 0.05, (trusted_when_lost, scans[24].truth)
+    assert t.losses == 1 + sum("a scan of" in w for w in warnings)   # the blind stretch, then a few jumps
     still = [w for w in warnings if "still lost" in w]
     assert len(still) >= 2, warnings
     assert all(re.search(r"\d+ relocalizations? refused, the last because 0 usable end points \(< 40\)", w)

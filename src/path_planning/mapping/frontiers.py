@@ -14,12 +14,15 @@ several robots on one shared map. ROS-free.
   listed as unreachable and never assigned.
 * :func:`assign` hands the robots frontiers greedily by cost, never two robots to goals closer
   than ``separation``, never a goal near a blacklisted one.
+* :func:`return_goal`: a robot the mapper has lost for ``return_when_lost`` m goes back to where its
+  scans last matched the map. Exploring, it sees only what the map lacks, so it could stay lost
+  for good (in one run from 28 s to the end, its walls 0.15 m off); back there it relocalizes.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Dict, List, Optional, Sequence, Tuple
+from typing import Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 from scipy.ndimage import label
@@ -44,10 +47,13 @@ class FrontierParams:
     blacklist_radius: float = 0.5    # m, a frontier whose goal is this close to a blacklisted one is skipped
     free_value: int = 25             # cells 0..free_value are free (map_saver's threshold)
     region: Optional[Tuple[float, float, float, float]] = None   # explore only inside [x0, x1, y0, y1]
+    return_when_lost: float = 8.0    # m a robot has driven lost (the mapper's ~scans: its matches
+                                     # untrusted) before it is sent back, once per loss, to where its scans
+                                     # last matched the map, to relocalize there (0: never)
 
     def __post_init__(self):
         for name in ("potential_scale", "gain_scale", "min_frontier_size", "clearance", "goal_reach",
-                     "separation", "blacklist_radius"):
+                     "separation", "blacklist_radius", "return_when_lost"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
                 raise ParamError(f"frontier parameter {name}={v!r} must be a finite number >= 0")
@@ -241,6 +247,18 @@ def assign(fmap: FrontierMap, robots: Sequence[str], kept: Dict[str, Point], bla
         out[r] = f
         taken.append(f.goal)
     return out
+
+
+def return_goal(state: Optional[Mapping], params: FrontierParams, returned: Optional[int]) -> Optional[Point]:
+    """Where to send a robot back to relocalize, or None: ``state`` is its entry in the mapper's
+    ``~scans`` (``lost``, ``lost_distance``, ``losses``, ``trusted_pose``), ``returned`` the loss
+    (``losses``) it was last sent back for: once per loss, after ``return_when_lost`` m."""
+    if not params.return_when_lost or not isinstance(state, Mapping) or not state.get("lost"):
+        return None
+    pose = state.get("trusted_pose")
+    if pose is None or state.get("losses") == returned or state.get("lost_distance", 0.0) < params.return_when_lost:
+        return None
+    return float(pose[0]), float(pose[1])
 
 
 def open_frontiers(fmap: FrontierMap, blacklist: Sequence[Point], params: FrontierParams) -> List[Frontier]:

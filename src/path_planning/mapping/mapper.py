@@ -145,6 +145,9 @@ class RobotTrack:
     lost: bool = False                      # its scans since are provisional
     lost_distance: float = 0.0              # m of odometry since it got lost
     relocalizations: int = 0
+    losses: int = 0                         # times it got lost
+    trusted_pose: Optional[Pose] = None     # its pose at its last trusted match (the anchor's walls in view;
+                                            # before any match, at its first scan)
     refusals: int = 0                       # relocalizations refused since it got lost ...
     last_refusal: str = ""                  # ... and why the last one was
     lost_warned: float = 0.0                # m lost at the last warning that it still was
@@ -219,6 +222,8 @@ class MultiRobotMapper:
                 t.accepted += 1
             if cfg.relocalize:
                 self._track_trust(t, result, dist)
+        elif t.trusted_pose is None:
+            t.trusted_pose = pose   # its first scans make the map: they match it by construction
         self.grid.insert_scan(compose(pose, t.scan_offset), *scan, cfg.missing_ray_length)
         for other in self.robots.values():   # a lost robot's anchor gets every scan but its own
             if other.lost and other is not t:
@@ -254,7 +259,7 @@ class MultiRobotMapper:
             t.untrusted += 0.0 if trusted else dist
             return
         if trusted:
-            t.untrusted = 0.0
+            t.untrusted, t.trusted_pose = 0.0, result.pose
             return
         t.untrusted += dist
         if enough:   # a scan full of structure off the map
@@ -267,6 +272,7 @@ class MultiRobotMapper:
         else:
             return
         t.lost, t.anchor, t.lost_log, t.lost_distance = True, self.grid.copy(), [], t.untrusted
+        t.losses += 1
         self.warn(f"mapper: {t.name}: {why}: its scans are provisional until it relocalizes against the map")
 
     def _relocalize(self, t: RobotTrack, pose: Pose, gyro: bool = False) -> Pose:

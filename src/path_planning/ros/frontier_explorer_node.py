@@ -39,7 +39,8 @@ from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 from std_msgs.msg import String
 
 from path_planning.errors import ParamError, PathPlanningError, report
-from path_planning.mapping.frontiers import FrontierMap, FrontierParams, assign, frontier_near, open_frontiers
+from path_planning.mapping.frontiers import (FrontierMap, FrontierParams, assign, frontier_near, open_frontiers,
+                                             return_goal)
 from path_planning.ros.explorer_node import save_map_file
 from path_planning.ros.fleet_peers import fleet_names
 from path_planning.ros.map_msgs import from_msg
@@ -75,6 +76,8 @@ class Robot:
     last_progress: float = 0.0      # sim time of the last 0.1 m of progress
     goals: int = 0
     gone: bool = False              # its move_base server left (its planner died): no goals for it
+    returning: bool = False         # its goal is where the mapper last trusted it, not a frontier
+    returned: Optional[int] = None  # the mapper's loss (its ``losses``) it was last sent back for
 
     def server_connected(self) -> bool:
         """Its move_base server still takes goals (the goal topic has a subscriber)."""
@@ -173,8 +176,9 @@ class FrontierExplorerNode:
         self._check_servers()
         fmap = FrontierMap(from_msg(msg), poses, self.params)
         retarget = self._follow_up(fmap, poses, now)
+        self._send_lost_back(now)
         needing = [r for r, s in self.robots.items() if s.goal is None and not s.gone]
-        kept = {r: s.goal for r, s in self.robots.items() if s.goal is not None}
+        kept = {r: s.goal for r, s in self.robots.items() if s.goal is not None and not s.returning}
         got = assign(fmap, needing, kept, self.blacklist, self.params)
         for r, f in got.items():
             self._send(self.robots[r], f, now)
@@ -218,6 +222,32 @@ class FrontierExplorerNode:
         if all(s.gone for s in self.robots.values()):
             rospy.logwarn_throttle(30, "explorer: no robot's move_base is left: waiting for one")
 
+    def _send_lost_back(self, now: float) -> None:
+        """A robot the mapper has lost for ``return_when_lost`` m goes back where its scans last matched
+        the map (once per loss); once relocalized it explores again."""
+        for r, s in self.robots.items():
+            st = self.mapper_state.get(r)
+            if s.gone:
+                continue
+            if s.returning:
+                if not (isinstance(st, dict) and st.get("lost")):
+                    rospy.loginfo("explorer: %s relocalized on its way back: exploring again", r)
+                    s.client.cancel_goal()
+                    s.goal, s.returning = None, False
+                continue
+            goal = return_goal(st, self.params, s.returned)
+            if goal is None:
+                continue
+            g = MoveBaseGoal()
+            g.target_pose.header.frame_id = self.frame
+            g.target_pose.header.stamp = rospy.Time.now()
+            g.target_pose.pose.position.x, g.target_pose.pose.position.y = goal
+            g.target_pose.pose.orientation.w = 1.0
+            s.client.send_goal(g)   # preempts its frontier goal (not blacklisted: nothing was wrong with it)
+            s.goal, s.best, s.last_progress, s.returning, s.returned = goal, math.inf, now, True, st["losses"]
+            rospy.logwarn("explorer: %s lost by the mapper for %.1f m: back to (%.2f, %.2f), where its scans last "
+                          "matched the map, to relocalize there", r, st["lost_distance"], *goal)
+
     def _follow_up(self, fmap: FrontierMap, poses, now: float) -> List[str]:
         """End, blacklist or keep each robot's goal. Returns the robots whose frontier got explored."""
         retarget = []
@@ -225,6 +255,9 @@ class FrontierExplorerNode:
             if s.goal is None:
                 continue
             state = s.client.get_state()
+            if s.returning:
+                self._follow_return(s, state, poses[r], now)
+                continue
             if state == GoalStatus.SUCCEEDED:
                 # a frontier still there once the robot stood at its goal cannot be seen from there
                 rospy.loginfo("explorer: %s reached (%.2f, %.2f)", r, *s.goal)
@@ -253,6 +286,23 @@ class FrontierExplorerNode:
                     s.goal = None
                     retarget.append(r)
         return retarget
+
+    def _follow_return(self, s: Robot, state, pose, now: float) -> None:
+        """A way back ends when reached, aborted or stalled (never blacklisted: it is no frontier); the
+        robot explores again, lost or not."""
+        d = math.hypot(pose[0] - s.goal[0], pose[1] - s.goal[1])
+        if d < s.best - 0.1:
+            s.best, s.last_progress = d, now
+        ended = {GoalStatus.SUCCEEDED: "reached", GoalStatus.PREEMPTED: "preempted by another client",
+                 GoalStatus.RECALLED: "preempted by another client", **ENDED}.get(state)
+        if ended is None and now - s.last_progress > self.progress_timeout:
+            ended = f"no progress for {self.progress_timeout:.0f} s"
+            s.client.cancel_goal()
+        if ended is not None:
+            st = self.mapper_state.get(s.name)
+            lost = "still lost" if isinstance(st, dict) and st.get("lost") else "relocalized"
+            rospy.logwarn("explorer: %s's way back to (%.2f, %.2f) %s, %s: exploring again", s.name, *s.goal, ended, lost)
+            s.goal, s.returning = None, False
 
     def _send(self, s: Robot, f, now: float) -> None:
         g = MoveBaseGoal()

@@ -22,8 +22,9 @@ at rtf 0 waits for it before the next scan, so none is dropped while the mapper 
 skipped (no transform) are warnings; latched ``~scans`` (std_msgs/String, JSON, with each /map):
 per robot the scans ``mapped``, ``missed``, ``skipped`` and turned without an IMU sample (``no_imu``)
 so far, the stamp of the ``first``, whether the mapper has it ``lost`` now (``lost_distance`` m driven
-since) and its ``relocalizations`` so far (the frontier explorer warns of a map saved while a robot
-is lost).
+since), its ``losses`` and ``relocalizations`` so far and the ``trusted_pose`` [x, y] of its last
+trusted match (the frontier explorer sends a robot lost for long back there, and warns of a map
+saved while a robot is lost).
 """
 from __future__ import annotations
 
@@ -260,8 +261,10 @@ class MapperNode:
             self.dirty = False
             tracks = {n: (t.accepted, t.scans) for n, t in self.mapper.robots.items()}
             for n, t in self.mapper.robots.items():
-                self.counts[n].update(lost=t.lost, lost_distance=round(t.lost_distance, 2),
-                                      relocalizations=t.relocalizations)
+                self.counts[n].update(lost=t.lost, lost_distance=round(t.lost_distance, 2), losses=t.losses,
+                                      relocalizations=t.relocalizations,
+                                      trusted_pose=None if t.trusted_pose is None else
+                                      [round(v, 3) for v in t.trusted_pose[:2]])
             counts = json.dumps(self.counts, sort_keys=True)
         stamp = rospy.Time.now()
         self.counts_pub.publish(String(counts))
