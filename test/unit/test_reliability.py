@@ -166,22 +166,24 @@ def run_in_sim(sim_world, goal=(1.5, 0.0), t_max=120.0):
     def note(line):
         log.append(line)
         when.append(clock[0])
-    m = Mission("r1", world, params, watchdog=WatchdogParams(patience=PATIENCE), log=note)
+    # retries: the planner node's default (~retries 2): a replan that runs out of budget tries the next seed
+    m = Mission("r1", world, params, retries=2, watchdog=WatchdogParams(patience=PATIENCE), log=note)
     sp = resolve_paths(SimParams(world=os.path.join(WORLDS, sim_world), robots=(RobotSpec("r1", -1.0, 0.0, 0.0),),
                                  rtf=0.0))
     with Simulator(sp) as sim:
         g = sim.truth("r1").pose
         assert m.plan_to(goal, (g.x, g.y, g.yaw))
         dt, t, ox = 0.05, 0.0, sim.geometry.scan_offset[0]
-        steps = int(round(dt / sim.period))
+        steps = max(1, int(round(dt / sim.period)))
         while t < t_max and not m.take_outcome():
             g = sim.truth("r1").pose
-            scan = sim.last_scan("r1")
-            if scan is not None:
-                m.layer.add_scan((g.x + ox * math.cos(g.yaw), g.y + ox * math.sin(g.yaw), g.yaw), scan,
-                                 sim.lidar.angle_min, sim.lidar.increment)
             u, w = m.tick((g.x, g.y, g.yaw), {}, dt).command
-            state = sim.run(dt, {"r1": (u, w)}) if steps > 1 else sim.step({"r1": (u, w)})
+            for _ in range(steps):
+                state = sim.step({"r1": (u, w)})
+                if state.scan_tick:   # each scan once, at the pose it was taken from (the node's tf at its stamp)
+                    s = sim.truth("r1").pose
+                    m.layer.add_scan((s.x + ox * math.cos(s.yaw), s.y + ox * math.sin(s.yaw), s.yaw),
+                                     sim.last_scan("r1"), sim.lidar.angle_min, sim.lidar.increment)
             t += dt
             clock[0] = t
         contacts = state.robot("r1").contact_count
