@@ -14,9 +14,10 @@ several robots on one shared map. ROS-free.
   listed as unreachable and never assigned.
 * :func:`assign` hands the robots frontiers greedily by cost, never two robots to goals closer
   than ``separation``, never a goal near a blacklisted one.
-* :func:`return_goal`: a robot the mapper has lost for ``return_when_lost`` m goes back to where its
-  scans last matched the map. Exploring, it sees only what the map lacks, so it could stay lost
-  for good (in one run from 28 s to the end, its walls 0.15 m off); back there it relocalizes.
+* :func:`return_goal` (with ``return_when_lost`` set): a robot the mapper has lost for that many m
+  goes back to where its scans last matched the map. Exploring, it sees only what the map lacks,
+  so it could stay lost for good (in one run from 28 s to the end, its walls 0.15 m off); back
+  there it can relocalize.
 """
 from __future__ import annotations
 
@@ -47,9 +48,10 @@ class FrontierParams:
     blacklist_radius: float = 0.5    # m, a frontier whose goal is this close to a blacklisted one is skipped
     free_value: int = 25             # cells 0..free_value are free (map_saver's threshold)
     region: Optional[Tuple[float, float, float, float]] = None   # explore only inside [x0, x1, y0, y1]
-    return_when_lost: float = 8.0    # m a robot has driven lost (the mapper's ~scans: its matches
+    return_when_lost: float = 0.0    # m a robot has driven lost (the mapper's ~scans: its matches
                                      # untrusted) before it is sent back, once per loss, to where its scans
-                                     # last matched the map, to relocalize there (0: never)
+                                     # last matched the map, to relocalize there; 0: never (the default,
+                                     # while a relocalization can still be wrong: bench/results/exploration.md)
 
     def __post_init__(self):
         for name in ("potential_scale", "gain_scale", "min_frontier_size", "clearance", "goal_reach",

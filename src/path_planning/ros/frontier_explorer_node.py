@@ -223,8 +223,8 @@ class FrontierExplorerNode:
             rospy.logwarn_throttle(30, "explorer: no robot's move_base is left: waiting for one")
 
     def _send_lost_back(self, now: float) -> None:
-        """A robot the mapper has lost for ``return_when_lost`` m goes back where its scans last matched
-        the map (once per loss); once relocalized it explores again."""
+        """With ``return_when_lost`` set, a robot the mapper has lost for that many m goes back where its
+        scans last matched the map (once per loss); once relocalized it explores again."""
         for r, s in self.robots.items():
             st = self.mapper_state.get(r)
             if s.gone:
