@@ -61,8 +61,10 @@ class SimParams:
                                           #   CPU with 8 robots for the same contacts: bench/results/determinism.md)
     solver_iterations: int = 20           # pybullet constraint solver iterations per step
     cone_friction: bool = False           # pybullet's friction cone; false: the friction pyramid (two independent
-                                          #   directions per contact), ODE's and so Gazebo's default model; it
-                                          #   takes 40 % less physics CPU and slips less in a turn in place
+                                          #   directions per contact), ODE's and so Gazebo's default model: 40 %
+                                          #   less physics CPU, and the tyres slip less (noise-free odometry after
+                                          #   120 s of random driving: 2.5-6 cm and 0.1-0.5 deg off, against
+                                          #   9-13 cm and 2.6-10.5 deg with the cone)
     odom_rate: float = 30.0               # Hz: odometry, ground truth, joint states, tf
     wheel_tf_rate: float = 10.0           # Hz: the wheel links' tf (ROS layer only: rviz's wheels turning),
                                           #   in the odometry tf message of every odom_rate/wheel_tf_rate-th
