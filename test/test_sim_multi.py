@@ -70,7 +70,9 @@ class SimMultiTest(unittest.TestCase):
         x2, y2, yaw2 = xy_yaw(truth["r2"].msg)
         turned = yaw1 - start["r1"][2]
         moved = math.hypot(x2 - start["r2"][0], y2 - start["r2"][1])
-        self.assertLess(math.hypot(x1 - start["r1"][0], y1 - start["r1"][1]), 0.01)
+        # r1 turned about its centre: within 2 cm, as test_sim.py's turns in place (the tyres' line
+        # contacts scrub: 1.4 cm here with the friction pyramid, up to 1.9 cm with the cone)
+        self.assertLess(math.hypot(x1 - start["r1"][0], y1 - start["r1"][1]), 0.02)
         self.assertAlmostEqual(yaw2, start["r2"][2], delta=0.02)
         # Both robots obeyed the same commands for the same sim time: 2 rad and 0.2 m, give or take
         # the sim time a loaded test process takes to send its last command (the sim runs on; the
