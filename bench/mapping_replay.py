@@ -121,22 +121,24 @@ def read_bag(path):
     return out
 
 
-def configure(cfg, settings):
-    """``cfg`` with the ``KEY=VALUE`` settings (numbers, else YAML: true/false)."""
+def configure(base, settings):
+    """A MapperConfig from ``base`` (a dict) and the ``KEY=VALUE`` settings (YAML values; ``matcher.KEY``
+    for the matcher's), checked as the mapper node checks its rosparams."""
     import yaml
-    from dataclasses import replace
 
+    data = dict(base)
     for item in settings:
         key, _, value = item.partition("=")
+        *nest, key = key.split(".")
+        d = data
+        for part in nest:
+            d = d.setdefault(part, {})
+        v = yaml.safe_load(value)
         try:
-            value = float(value) if "." in value or "e" in value.lower() else int(value)
+            d[key] = float(v) if isinstance(v, str) else v   # YAML reads 1e-3 as a string
         except ValueError:
-            value = yaml.safe_load(value)
-        if key.startswith("matcher."):
-            cfg = replace(cfg, matcher=replace(cfg.matcher, **{key[len("matcher."):]: value}))
-        else:
-            cfg = replace(cfg, **{key: value})
-    return cfg
+            d[key] = v
+    return MapperConfig.from_dict(data)
 
 
 def main():
@@ -158,7 +160,7 @@ def main():
     wfile, spawns, region = worlds()[a.world]
     world = load_world(wfile)
     offset = tuple(read_geometry(resolve_paths(SimParams()).urdf).scan_offset[:2]) + (0.0,)
-    cfg = configure(MapperConfig(correct=not a.no_correct, missing_ray_length=a.missing_ray_length), a.set)
+    cfg = configure({"correct": not a.no_correct, "missing_ray_length": a.missing_ray_length}, a.set)
     print(f"{'bag':<32} {'scans':>6} {'F1':>6} {'prec':>6} {'recall':>6} {'explored':>8} {'err mean/max m':>15} "
           f"{'|yaw| max':>9} {'ms/scan':>8}")
     for path in a.bags:

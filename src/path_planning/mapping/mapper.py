@@ -80,12 +80,12 @@ class MapperConfig:
         for name in ("reloc_scans", "reloc_every", "max_provisional_scans"):
             if not getattr(self, name) >= 1:
                 raise ParamError(f"mapper parameter '{name}' must be >= 1, got {getattr(self, name)!r}")
-        for name in ("reloc_growth", "reloc_growth_gyro", "reloc_max_xy", "lost_warning_every"):
+        for name in ("reloc_growth", "reloc_growth_gyro", "reloc_max_xy"):
             if not (math.isfinite(getattr(self, name)) and getattr(self, name) >= 0):
                 raise ParamError(f"mapper parameter '{name}' must be a number >= 0, got {getattr(self, name)!r}")
         if not self.trusted_points >= 1:
             raise ParamError(f"mapper parameter 'trusted_points' must be >= 1, got {self.trusted_points!r}")
-        if not self.lost_warning_every > 0:
+        if not (math.isfinite(self.lost_warning_every) and self.lost_warning_every > 0):
             raise ParamError(f"mapper parameter 'lost_warning_every' must be > 0 m, got {self.lost_warning_every!r}")
 
     @classmethod

@@ -238,12 +238,7 @@ class FrontierExplorerNode:
             goal = return_goal(st, self.params, s.returned)
             if goal is None:
                 continue
-            g = MoveBaseGoal()
-            g.target_pose.header.frame_id = self.frame
-            g.target_pose.header.stamp = rospy.Time.now()
-            g.target_pose.pose.position.x, g.target_pose.pose.position.y = goal
-            g.target_pose.pose.orientation.w = 1.0
-            s.client.send_goal(g)   # preempts its frontier goal (not blacklisted: nothing was wrong with it)
+            s.client.send_goal(self._goal(goal))   # preempts its frontier goal (not blacklisted: nothing was wrong with it)
             s.goal, s.best, s.last_progress, s.returning, s.returned = goal, math.inf, now, True, st["losses"]
             rospy.logwarn("explorer: %s lost by the mapper for %.1f m: back to (%.2f, %.2f), where its scans last "
                           "matched the map, to relocalize there", r, st["lost_distance"], *goal)
@@ -304,13 +299,17 @@ class FrontierExplorerNode:
             rospy.logwarn("explorer: %s's way back to (%.2f, %.2f) %s, %s: exploring again", s.name, *s.goal, ended, lost)
             s.goal, s.returning = None, False
 
-    def _send(self, s: Robot, f, now: float) -> None:
+    def _goal(self, xy) -> MoveBaseGoal:
+        """A MoveBase goal at ``xy`` in the map frame, heading unset (identity)."""
         g = MoveBaseGoal()
         g.target_pose.header.frame_id = self.frame
         g.target_pose.header.stamp = rospy.Time.now()
-        g.target_pose.pose.position.x, g.target_pose.pose.position.y = f.goal
+        g.target_pose.pose.position.x, g.target_pose.pose.position.y = xy
         g.target_pose.pose.orientation.w = 1.0
-        s.client.send_goal(g)
+        return g
+
+    def _send(self, s: Robot, f, now: float) -> None:
+        s.client.send_goal(self._goal(f.goal))
         s.goal, s.best, s.last_progress = f.goal, math.inf, now
         s.goals += 1
         rospy.loginfo("explorer: %s -> frontier of %.1f m at (%.2f, %.2f), %.1f m away, cost %.2f", s.name, f.size,
