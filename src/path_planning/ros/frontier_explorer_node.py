@@ -124,6 +124,7 @@ class FrontierExplorerNode:
         rospy.Subscriber(str(raw.get("map_topic", "/map")), OccupancyGridMsg, self.on_map, queue_size=1,
                          buff_size=1 << 24)
         self.mapper_state = {}           # the package's mapper's /mapper/scans (none with another mapper)
+        self.no_mapper_state_warned = False
         rospy.Subscriber("/mapper/scans", String, self.on_mapper_state, queue_size=1)
         self.robots = {}
         for r in names:
@@ -225,6 +226,12 @@ class FrontierExplorerNode:
     def _send_lost_back(self, now: float) -> None:
         """With ``return_when_lost`` set, a robot the mapper has lost for that many m goes back where its
         scans last matched the map (once per loss); once relocalized it explores again."""
+        if (self.params.return_when_lost and not self.mapper_state and not self.no_mapper_state_warned
+                and now - self.start > self.map_timeout):
+            self.no_mapper_state_warned = True
+            rospy.logwarn("explorer: ~return_when_lost is %.1f m, but nothing said on /mapper/scans for %.0f s (not "
+                          "this package's mapper?): no lost robot will be sent back", self.params.return_when_lost,
+                          now - self.start)
         for r, s in self.robots.items():
             st = self.mapper_state.get(r)
             if s.gone:
