@@ -15,6 +15,7 @@ master port.
 import argparse
 import os
 import re
+import shutil
 import signal
 import subprocess
 import sys
@@ -80,7 +81,8 @@ def run(name, wfile, spawns, region, robots, noise, port, out_prefix, max_time, 
         args += ["x_r2:=30.0", "y_r2:=30.0"]
     args += [f"odom_noise:={noise}", f"seed:={seed}"] if noise else ["ground_truth:=true"]
     args += list(extra)
-    env = dict(os.environ, ROS_HOME=tempfile.mkdtemp(prefix="explore_ros_"))
+    ros_home = tempfile.mkdtemp(prefix="explore_ros_")   # the nodes' logs: the launch's output goes to NAME.log
+    env = dict(os.environ, ROS_HOME=ros_home)
     t0 = time.time()
     launch = subprocess.Popen(args, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     bag = None
@@ -95,6 +97,7 @@ def run(name, wfile, spawns, region, robots, noise, port, out_prefix, max_time, 
         if bag is not None:
             bag.send_signal(signal.SIGINT)
             bag.wait(timeout=60)
+        shutil.rmtree(ros_home, ignore_errors=True)
     wall = time.time() - t0
     with open(mapname + ".log", "w") as f:
         f.write(out + f"\nbench: {wall:.0f} s of wall time\n")

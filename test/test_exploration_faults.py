@@ -9,6 +9,7 @@ thousands of lines a run). A map that cannot be saved (its folder does not exist
 as well: the map the run was for is lost."""
 import os
 import re
+import shutil
 import signal
 import subprocess
 import tempfile
@@ -36,6 +37,7 @@ class ExplorationFaultsTest(unittest.TestCase):
 
     def tearDown(self):
         self.sub.unregister()
+        shutil.rmtree(self.folder, ignore_errors=True)
 
     def start(self, *args):
         self.output = open(os.path.join(self.folder, "launch.log"), "w+")   # a pipe would fill and block the nodes

@@ -298,3 +298,12 @@ def test_the_gyro_heading_follows_the_turn_with_gazebo_noise_and_a_bias_drift_wh
               for s in range(4)}
     t = turn(gyro_noise=0.0, gyro_bias=0.0, gyro_bias_std=0.0)[2]
     assert drifts == {round(t), -round(t)}   # ±bias·t, both signs among the seeds
+
+
+def test_no_temp_file_outlives_the_start(tmp_path, monkeypatch):
+    """The URDF copy made for pybullet is gone once the robots are loaded, so a simulator killed
+    mid-run (roslaunch's SIGKILL, a crash) leaves nothing behind in the temp folder."""
+    monkeypatch.setattr("tempfile.tempdir", str(tmp_path))
+    with make([RobotSpec("r1", -1.0, 0.0, 0.0), RobotSpec("r2", 1.0, 0.0, 0.0)]) as sim:
+        assert os.listdir(tmp_path) == []
+        sim.run(0.1, {"r1": (0.1, 0.0)})

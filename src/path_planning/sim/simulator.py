@@ -192,7 +192,6 @@ class Simulator:
             raise SimError("pybullet: cannot connect (GUI needs a display)" if params.gui else "pybullet: cannot connect")
         self._robots: List[_Robot] = []
         self._by_name: Dict[str, _Robot] = {}
-        self._urdf_tmp = None
         self._scan_offset = np.array(self.geometry.scan_offset)
         self._ray_batch_limit = getattr(pb, "MAX_RAY_INTERSECTION_BATCH_SIZE", 16384)
         self._rays_as_lists = not pb.isNumpyEnabled()  # a pybullet built without numpy takes lists faster
@@ -219,9 +218,12 @@ class Simulator:
         self._wall_of_body: Dict[int, str] = {}
         for solid in self.world.solids or [_solid_of_box(b) for b in self.world.walls]:
             self._wall_of_body[self._add_solid(solid, params.gui)] = solid.name
-        self._urdf_tmp = urdf_for_pybullet(params.urdf)
-        for i, spec in enumerate(params.robots):
-            self._add_robot(i, spec)
+        urdf = urdf_for_pybullet(params.urdf)
+        try:   # pybullet has read it once the robots are loaded: no temp file outlives a killed simulator
+            for i, spec in enumerate(params.robots):
+                self._add_robot(i, spec, urdf)
+        finally:
+            os.unlink(urdf)
         self._contact_table()
         pb.performCollisionDetection(physicsClientId=c)
 
@@ -245,10 +247,10 @@ class Simulator:
         return pb.createMultiBody(0, shape, visual, basePosition=solid.pose[:3, 3].tolist(),
                                   baseOrientation=_quaternion(solid.pose), physicsClientId=c)
 
-    def _add_robot(self, i: int, spec: RobotSpec) -> None:
+    def _add_robot(self, i: int, spec: RobotSpec, urdf: str) -> None:
         c, params = self._cid, self.params
         with _quiet_stdout():  # the URDF merge prints every link it merges
-            body = pb.loadURDF(self._urdf_tmp, [spec.x, spec.y, 0.0], pb.getQuaternionFromEuler([0, 0, spec.yaw]),
+            body = pb.loadURDF(urdf, [spec.x, spec.y, 0.0], pb.getQuaternionFromEuler([0, 0, spec.yaw]),
                                flags=_URDF_FLAGS, physicsClientId=c)
         n_joints = pb.getNumJoints(body, physicsClientId=c)
         names = {pb.getJointInfo(body, j, physicsClientId=c)[1].decode(): j for j in range(n_joints)}
@@ -609,9 +611,6 @@ class Simulator:
             except pb.error:
                 pass
             self._cid = -1
-        if self._urdf_tmp and os.path.exists(self._urdf_tmp):
-            os.unlink(self._urdf_tmp)
-            self._urdf_tmp = None
 
     def __enter__(self) -> "Simulator":
         return self
