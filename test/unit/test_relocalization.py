@@ -35,6 +35,7 @@ def test_relocalize_recovers_a_30_degree_heading_error():
     assert math.hypot(res.pose[0] - true[0], res.pose[1] - true[1]) < 0.06, res
     assert abs(res.pose[2] - true[2]) < 0.015, res
     assert res.score - res.runner_up >= CorrelativeMatcher().config.reloc_margin
+    assert res.stay <= res.runner_up   # the guess, 0.32 m and 30° off, is one of the distinct poses
 
 
 def test_a_wider_reach_finds_a_pose_beyond_the_default_window():

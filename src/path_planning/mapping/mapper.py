@@ -303,7 +303,8 @@ class MultiRobotMapper:
         self.warn(f"mapper: {t.name} relocalized after {t.lost_distance:.1f} m lost: "
                   f"corrected by ({d[0]:+.2f} m, {d[1]:+.2f} m, {math.degrees(d[2]):+.1f}°), "
                   f"{100 * reloc.inliers:.0f} % of its recent end points on the map, "
-                  f"{reloc.score - reloc.runner_up:.2f} nats per matched point ahead of any other pose, "
+                  f"{reloc.score - reloc.runner_up:.2f} nats per matched point ahead of any other pose "
+                  f"({reloc.score - reloc.stay:.2f} of the pose it had), "
                   f"{100 * reloc.facing:.0f} % of those on surfaces facing their way, their normals "
                   f"constraining its weakest direction by {reloc.constraint:.2f}; "
                   f"its {len(t.lost_log)} provisional scans re-inserted")

@@ -123,9 +123,9 @@ class MatchResult:
 @dataclass(frozen=True)
 class RelocResult:
     """A relocalization: the pose found (the guess when refused), whether it was accepted, why not,
-    its score per end point against the best distinct pose's (nats; the margin is their gap), the share
-    of its end points on the map that lie on surfaces facing their way (``facing``) and how well their
-    wall normals constrain its weakest direction (``constraint``)."""
+    its score per end point against the best distinct pose's (nats; the margin is their gap) and the
+    guess's own (``stay``), the share of its end points on the map that lie on surfaces facing their
+    way (``facing``) and how well their wall normals constrain its weakest direction (``constraint``)."""
 
     pose: Tuple[float, float, float]
     accepted: bool
@@ -135,6 +135,7 @@ class RelocResult:
     inliers: float = 0.0
     facing: float = 0.0
     constraint: float = 0.0
+    stay: float = -math.inf
 
     def __bool__(self) -> bool:
         return self.accepted
@@ -279,6 +280,9 @@ class CorrelativeMatcher:
             return RelocResult(guess, False, f"{n_in} of {px.size} end points on the map at best (need "
                                              f"{cfg.reloc_min_points} and {100 * cfg.reloc_min_inliers:.0f} %)",
                                inliers=n_in / px.size)
+        u, v = win.to_field(np.array(guess[0]), np.array(guess[1]), np.array(guess[2]))
+        iu, iv = np.clip(np.rint(u).astype(np.int64), 0, wp - 1), np.clip(np.rint(v).astype(np.int64), 0, hp - 1)
+        stay = float(flat[direction_bin(guess[2] + beam) * (hp * wp) + iv * wp + iu].sum()) / n_in
         distinct = ((np.hypot(off_x - bx, off_y - by) > cfg.reloc_distinct_xy)
                     | (np.abs(dyaw[:, None] - bt) > cfg.reloc_distinct_yaw))
         masked = np.where(distinct, score, -np.inf)
@@ -306,14 +310,14 @@ class CorrelativeMatcher:
             facing_share = float(np.mean(self._on_map(faces, found, direction_bin(found[2] + facing))[on_map]))
         constraint = self._constraint(found[2] + facing[on_map])
         result = partial(RelocResult, guess, False, score=top, runner_up=runner, inliers=n_in / px.size,
-                         facing=facing_share, constraint=constraint)
+                         facing=facing_share, constraint=constraint, stay=stay)
         if facing_share < cfg.reloc_min_facing:
             return result(f"{100 * facing_share:.0f} % of the end points on the map lie on surfaces facing their way "
                           f"(< {100 * cfg.reloc_min_facing:.0f} %): the far faces of thin walls")
         if constraint < cfg.reloc_min_constraint:
             return result(f"the end points on the map constrain one direction by {constraint:.2f} "
                           f"(< {cfg.reloc_min_constraint}): one wall")
-        return RelocResult(found, True, "", top, runner, n_in / px.size, facing_share, constraint)
+        return RelocResult(found, True, "", top, runner, n_in / px.size, facing_share, constraint, stay)
 
     def _on_map(self, win: "_Window", pose, sector: np.ndarray) -> np.ndarray:
         """Which end points lie within 2σ of the map at ``pose``, each scored in its ``sector`` of
