@@ -108,11 +108,39 @@ def test_relocalization_refuses_the_far_face_of_a_thin_wall():
     guess = (true[0], true[1] + 0.12, 0.0)
     results = []
     for floor in (0.0, MatcherConfig().reloc_min_facing):   # margin and constraint off: one long wall
-        m = CorrelativeMatcher(MatcherConfig(reloc_margin=0.0, reloc_min_constraint=0.0, reloc_min_facing=floor))
+        m = CorrelativeMatcher(MatcherConfig(reloc_margin=0.0, reloc_min_constraint=0.0, reloc_min_facing=floor,
+                                             reloc_min_facing_move=0.0))
         results.append(m.relocalize(g, guess, *m.end_points(scan(world, true), ANGLES, R_MIN, R_MAX)))
     unguarded, guarded = results
     assert unguarded and unguarded.pose[1] > true[1] + 0.1 and unguarded.inliers > 0.4, unguarded  # the far face
     assert not guarded and guarded.facing == 0.0 and "facing their way" in guarded.reason, guarded
+
+
+def test_a_move_across_a_thin_wall_is_refused_though_other_walls_face_their_way():
+    """The far face again, now beside a post whose faces the robot's scan matches wherever along it
+    the robot is: most end points on the map (the post's) face their way, so a plain share passes
+    (81 %), but the post says nothing about a move along it. Weighted by how much each end point's
+    surface says about the move (|cos| of its normal to it), the share is what the thin wall's
+    end points say: they lie on its far face (as in mundo, where a robot 2 cm from the truth was
+    moved 0.19 m onto far faces with 79 % facing)."""
+    world = World(boxes=(Box("wall", 0.0, 0.0, 5.0, 0.15), Box("post", 3.0, -1.6, 0.15, 3.2)))
+    g = LogOddsGrid(SMALL)
+    for p in [(2.0, 0.5, 0.0), (2.2, 0.4, 0.0), (1.8, 0.6, 0.0)]:   # the wall's north face, grazing
+        g.insert_scan(p, scan(world, p), ANGLES, R_MIN, R_MAX)
+    for p in [(2.4, -1.0, 0.0), (2.5, -1.5, 0.0), (2.4, -2.0, 0.0)]:   # the post, the wall's south face left out
+        r = scan(world, p)
+        g.insert_scan(p, np.where(np.abs(p[1] + r * np.sin(ANGLES)) < 0.2, np.inf, r), ANGLES, R_MIN, R_MAX)
+    true = (2.0, -0.5, 0.0)
+    guess = (true[0] + 0.02, true[1] + 0.01, 0.0)
+    m = CorrelativeMatcher(MatcherConfig(reloc_margin=0.0, reloc_min_constraint=0.0))   # one wall and a post
+    res = m.relocalize(g, guess, *m.end_points(scan(world, true), ANGLES, R_MIN, R_MAX))
+    assert not res and res.pose == guess and res.facing > 0.7 and "about the move" in res.reason, res
+    # a move across the post, whose face the map knows from that side: accepted
+    true = (2.5, -1.5, 0.0)
+    r = scan(world, true)
+    seen = np.where(np.abs(true[1] + r * np.sin(ANGLES)) < 0.2, np.inf, r)
+    moved = m.relocalize(g, (true[0] - 0.12, true[1], 0.0), *m.end_points(seen, ANGLES, R_MIN, R_MAX))
+    assert moved and abs(moved.pose[0] - true[0]) < 0.03 and moved.facing > 0.9, moved
 
 
 def _blind_scans():

@@ -305,7 +305,8 @@ class MultiRobotMapper:
                   f"{100 * reloc.inliers:.0f} % of its recent end points on the map, "
                   f"{reloc.score - reloc.runner_up:.2f} nats per matched point ahead of any other pose "
                   f"({reloc.score - reloc.stay:.2f} of the pose it had), "
-                  f"{100 * reloc.facing:.0f} % of those on surfaces facing their way, their normals "
+                  f"{100 * reloc.facing:.0f} % of those on surfaces facing their way ({100 * reloc.facing_move:.0f} % "
+                  f"weighted by what they say about the move), their normals "
                   f"constraining its weakest direction by {reloc.constraint:.2f}; "
                   f"its {len(t.lost_log)} provisional scans re-inserted")
         # The provisional walls go (every cell they raised gets the anchor's value back); the open

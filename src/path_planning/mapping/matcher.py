@@ -70,6 +70,11 @@ class MatcherConfig:
     reloc_distinct_yaw: float = 0.08  # rad: ... turned more than this) are distinct
     reloc_min_facing: float = 0.7    # share of them on surfaces facing their way, at least (false
                                      # relocalizations in mundo: 44-46 %, true ones 83-100 %)
+    reloc_min_facing_move: float = 0.25  # ... and so weighted by what each says about a move of over two
+                                         # cells ((n·d)², n its surface's normal, d the move's direction:
+                                         # a wall along the move says nothing), at least (a robot 2 cm
+                                         # from the truth moved 0.2 m onto far faces in mundo: 79 %
+                                         # facing, 4 % weighted; true moves 38-100 %)
     reloc_min_constraint: float = 0.1  # the matched end points' wall normals must constrain every
                                       # direction this much (smallest eigenvalue of their mean n·nᵀ:
                                       # 0 along one wall, 0.5 at a square corner)
@@ -86,8 +91,9 @@ class MatcherConfig:
         if not 0 <= self.reloc_min_constraint <= 0.5:
             raise ParamError(f"matcher parameter 'reloc_min_constraint' must be in [0, 0.5], "
                              f"got {self.reloc_min_constraint!r}")
-        if not 0 <= self.reloc_min_facing <= 1:
-            raise ParamError(f"matcher parameter 'reloc_min_facing' must be in [0, 1], got {self.reloc_min_facing!r}")
+        for name in ("reloc_min_facing", "reloc_min_facing_move"):
+            if not 0 <= getattr(self, name) <= 1:
+                raise ParamError(f"matcher parameter '{name}' must be in [0, 1], got {getattr(self, name)!r}")
         if not 0 <= self.reloc_min_inliers <= 1:
             raise ParamError(f"matcher parameter 'reloc_min_inliers' must be in [0, 1], got {self.reloc_min_inliers!r}")
         for name in ("reloc_xy", "reloc_yaw", "reloc_yaw_gyro", "reloc_turn_gyro", "reloc_yaw_step", "reloc_distinct_xy", "reloc_distinct_yaw",
@@ -125,7 +131,7 @@ class RelocResult:
     """A relocalization: the pose found (the guess when refused), whether it was accepted, why not,
     its score per end point against the best distinct pose's (nats; the margin is their gap) and the
     guess's own (``stay``), the share of its end points on the map that lie on surfaces facing their
-    way (``facing``) and how well their wall normals constrain its weakest direction (``constraint``)."""
+    way (``facing``; ``facing_move`` weighted by what each says about the move) and how well their wall normals constrain its weakest direction (``constraint``)."""
 
     pose: Tuple[float, float, float]
     accepted: bool
@@ -136,6 +142,7 @@ class RelocResult:
     facing: float = 0.0
     constraint: float = 0.0
     stay: float = -math.inf
+    facing_move: float = 1.0
 
     def __bool__(self) -> bool:
         return self.accepted
@@ -238,7 +245,9 @@ class CorrelativeMatcher:
         the directions the end points' surfaces face (``facing``): at least ``reloc_min_facing`` of
         the end points on the map must lie on cells whose surface faces their way (beams that graze
         a thin wall travel the same way on both of its faces: by beam direction alone a lost robot's
-        scans matched far faces, 0.2 m off), and their normals must constrain every direction by
+        scans matched far faces, 0.2 m off), and of a pose more than two cells from the guess, at
+        least ``reloc_min_facing_move`` weighted by how much each end point's surface says about the
+        move (walls along it match wherever along them the robot is), and their normals must constrain every direction by
         ``reloc_min_constraint`` (along one wall the score changes only where the map's knowledge of
         the wall ends, not where the wall does)."""
         cfg = self.config
@@ -304,20 +313,29 @@ class CorrelativeMatcher:
             return RelocResult(guess, False, f"the best pose is {math.degrees(bt):+.1f}° off the gyro's heading "
                                              f"(> {math.degrees(cfg.reloc_turn_gyro):.1f}°)", top, runner, n_in / px.size)
         on_map = self._on_map(win, found, direction_bin(found[2] + beam))
-        facing_share = 0.0
+        facing_share, facing_move = 0.0, 1.0
+        move = (found[0] - guess[0], found[1] - guess[1])
         if on_map.any():   # which way the surfaces face, in a window just around the end points at the pose found
             faces = self._window(grid, found, px, py, None, (math.inf, math.inf), 0.0, facing=True)
-            facing_share = float(np.mean(self._on_map(faces, found, direction_bin(found[2] + facing))[on_map]))
+            ok = self._on_map(faces, found, direction_bin(found[2] + facing))[on_map]
+            facing_share = float(np.mean(ok))
+            if math.hypot(*move) > 2 * win.res:   # what the end points say about the move: across it
+                weight = np.cos(found[2] + facing[on_map] - math.atan2(move[1], move[0])) ** 2   # (n·d)²
+                facing_move = float(weight @ ok) / max(float(weight.sum()), 1e-9)
         constraint = self._constraint(found[2] + facing[on_map])
         result = partial(RelocResult, guess, False, score=top, runner_up=runner, inliers=n_in / px.size,
-                         facing=facing_share, constraint=constraint, stay=stay)
+                         facing=facing_share, constraint=constraint, stay=stay, facing_move=facing_move)
         if facing_share < cfg.reloc_min_facing:
             return result(f"{100 * facing_share:.0f} % of the end points on the map lie on surfaces facing their way "
                           f"(< {100 * cfg.reloc_min_facing:.0f} %): the far faces of thin walls")
+        if facing_move < cfg.reloc_min_facing_move:
+            return result(f"weighted by what they say about the move of {math.hypot(*move):.2f} m, "
+                          f"{100 * facing_move:.0f} % of the end points on the map lie on surfaces facing their way "
+                          f"(< {100 * cfg.reloc_min_facing_move:.0f} %): the far faces of thin walls across it")
         if constraint < cfg.reloc_min_constraint:
             return result(f"the end points on the map constrain one direction by {constraint:.2f} "
                           f"(< {cfg.reloc_min_constraint}): one wall")
-        return RelocResult(found, True, "", top, runner, n_in / px.size, facing_share, constraint, stay)
+        return RelocResult(found, True, "", top, runner, n_in / px.size, facing_share, constraint, stay, facing_move)
 
     def _on_map(self, win: "_Window", pose, sector: np.ndarray) -> np.ndarray:
         """Which end points lie within 2σ of the map at ``pose``, each scored in its ``sector`` of
