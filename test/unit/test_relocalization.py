@@ -120,8 +120,8 @@ def test_a_move_across_a_thin_wall_is_refused_though_other_walls_face_their_way(
     """The far face again, now beside a post whose faces the robot's scan matches wherever along it
     the robot is: most end points on the map (the post's) face their way, so a plain share passes
     (81 %), but the post says nothing about a move along it. Weighted by how much each end point's
-    surface says about the move (|cos| of its normal to it), the share is what the thin wall's
-    end points say: they lie on its far face (as in mundo, where a robot 2 cm from the truth was
+    surface says about the move ((n·d)², n its normal, d the move's direction), the share is what
+    the thin wall's end points say: they lie on its far face (as in mundo, where a robot 2 cm from the truth was
     moved 0.19 m onto far faces with 79 % facing)."""
     world = World(boxes=(Box("wall", 0.0, 0.0, 5.0, 0.15), Box("post", 3.0, -1.6, 0.15, 3.2)))
     g = LogOddsGrid(SMALL)

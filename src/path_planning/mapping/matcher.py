@@ -131,7 +131,8 @@ class RelocResult:
     """A relocalization: the pose found (the guess when refused), whether it was accepted, why not,
     its score per end point against the best distinct pose's (nats; the margin is their gap) and the
     guess's own (``stay``), the share of its end points on the map that lie on surfaces facing their
-    way (``facing``; ``facing_move`` weighted by what each says about the move) and how well their wall normals constrain its weakest direction (``constraint``)."""
+    way (``facing``; ``facing_move`` weighted by what each says about a move, 1 for none) and how
+    well their wall normals constrain its weakest direction (``constraint``)."""
 
     pose: Tuple[float, float, float]
     accepted: bool
@@ -245,11 +246,11 @@ class CorrelativeMatcher:
         the directions the end points' surfaces face (``facing``): at least ``reloc_min_facing`` of
         the end points on the map must lie on cells whose surface faces their way (beams that graze
         a thin wall travel the same way on both of its faces: by beam direction alone a lost robot's
-        scans matched far faces, 0.2 m off), and of a pose more than two cells from the guess, at
-        least ``reloc_min_facing_move`` weighted by how much each end point's surface says about the
-        move (walls along it match wherever along them the robot is), and their normals must constrain every direction by
-        ``reloc_min_constraint`` (along one wall the score changes only where the map's knowledge of
-        the wall ends, not where the wall does)."""
+        scans matched far faces, 0.2 m off), for a pose more than two cells from the guess at least
+        ``reloc_min_facing_move`` weighted by how much each end point's surface says about the move
+        (walls along it match wherever along them the robot is), and their normals must constrain
+        every direction by ``reloc_min_constraint`` (along one wall the score changes only where the
+        map's knowledge of the wall ends, not where the wall does)."""
         cfg = self.config
         guess = tuple(float(v) for v in guess)
         if px.size < cfg.reloc_min_points:
@@ -289,9 +290,7 @@ class CorrelativeMatcher:
             return RelocResult(guess, False, f"{n_in} of {px.size} end points on the map at best (need "
                                              f"{cfg.reloc_min_points} and {100 * cfg.reloc_min_inliers:.0f} %)",
                                inliers=n_in / px.size)
-        u, v = win.to_field(np.array(guess[0]), np.array(guess[1]), np.array(guess[2]))
-        iu, iv = np.clip(np.rint(u).astype(np.int64), 0, wp - 1), np.clip(np.rint(v).astype(np.int64), 0, hp - 1)
-        stay = float(flat[direction_bin(guess[2] + beam) * (hp * wp) + iv * wp + iu].sum()) / n_in
+        stay = float(self._values(win, guess, direction_bin(guess[2] + beam)).sum()) / n_in
         distinct = ((np.hypot(off_x - bx, off_y - by) > cfg.reloc_distinct_xy)
                     | (np.abs(dyaw[:, None] - bt) > cfg.reloc_distinct_yaw))
         masked = np.where(distinct, score, -np.inf)
@@ -337,14 +336,19 @@ class CorrelativeMatcher:
                           f"(< {cfg.reloc_min_constraint}): one wall")
         return RelocResult(found, True, "", top, runner, n_in / px.size, facing_share, constraint, stay, facing_move)
 
-    def _on_map(self, win: "_Window", pose, sector: np.ndarray) -> np.ndarray:
-        """Which end points lie within 2σ of the map at ``pose``, each scored in its ``sector`` of
-        ``win``."""
+    @staticmethod
+    def _values(win: "_Window", pose, sector: np.ndarray) -> np.ndarray:
+        """Each end point's log-likelihood at ``pose`` (nearest cell), scored in its ``sector`` of ``win``."""
         _, hp, wp = win.field.shape
         u, v = win.to_field(np.array(pose[0]), np.array(pose[1]), np.array(pose[2]))
         iu = np.clip(np.rint(u).astype(np.int64), 0, wp - 1)
         iv = np.clip(np.rint(v).astype(np.int64), 0, hp - 1)
-        return win.field[sector, iv, iu] >= self._inlier_level()
+        return win.field[sector, iv, iu]
+
+    def _on_map(self, win: "_Window", pose, sector: np.ndarray) -> np.ndarray:
+        """Which end points lie within 2σ of the map at ``pose``, each scored in its ``sector`` of
+        ``win``."""
+        return self._values(win, pose, sector) >= self._inlier_level()
 
     @staticmethod
     def _constraint(normals: np.ndarray) -> float:
