@@ -1,5 +1,6 @@
 """Mapping core: ray casting, log-odds grid, scan matcher, fusion, metrics, exploration."""
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -215,6 +216,34 @@ def test_estimate_follows_odometry_along_a_lone_wall():
         est = mapper.add_scan("a", p, scan(world, p), ANGLES, R_MIN, R_MAX)
         assert math.hypot(est[0] - p[0], est[1] - p[1]) < 0.04 and abs(est[2]) < 0.005, (k, est)
     assert mapper.robots["a"].accepted >= 55
+
+
+def test_a_match_error_repeated_scan_after_scan_does_not_add_up():
+    """A matcher that puts every scan 1 cm farther along a lone wall than it is (in mundo, a wall end
+    mapped short pulled the matches 1.2 cm a scan, always the same way): when each prediction starts
+    from the last match (gains 1) the estimate slides half a metre in 60 scans; with the default
+    gains it starts from a track that keeps the odometry's motion and a share of each correction, and
+    no scan is inserted more than a few centimetres off."""
+    class Pulled(CorrelativeMatcher):
+        def match(self, *args, **kwargs):
+            res = super().match(*args, **kwargs)
+            return replace(res, pose=(res.pose[0] + 0.01,) + res.pose[1:]) if res else res
+
+    world = World(boxes=(Box("wall", 0.0, 0.0, 30.0, 0.15),))
+    worst = {}
+    for gains in ({"gain_xy_gyro": 1.0, "gain_yaw_gyro": 1.0}, {}):
+        mapper = MultiRobotMapper(MapperConfig(grid=SMALL, **gains))
+        mapper.matcher = Pulled(mapper.config.matcher)
+        mapper.add_robot("a")
+        errors = []
+        for k in range(60):
+            p = (-1.5 + 0.04 * k, -1.0, 0.0)
+            est = mapper.add_scan("a", p, scan(world, p), ANGLES, R_MIN, R_MAX, heading=0.0)
+            errors.append(math.hypot(est[0] - p[0], est[1] - p[1]))
+        assert mapper.robots["a"].accepted >= 55
+        worst[bool(gains)] = max(errors)
+    assert worst[True] > 0.4, worst
+    assert worst[False] < 0.05, worst
 
 
 def test_matcher_keeps_the_prediction_without_structure():

@@ -216,6 +216,10 @@ def test_mapper_parameters_are_checked():
         MatcherConfig(reloc_min_constraint=0.6)
     with pytest.raises(ParamError, match="reloc_min_facing"):
         MatcherConfig(reloc_min_facing=1.5)
+    with pytest.raises(ParamError, match="gain_xy_gyro"):
+        MapperConfig(gain_xy_gyro=0.0)
+    with pytest.raises(ParamError, match="gain_yaw_gyro"):
+        MapperConfig(gain_yaw_gyro=1.5)
 
 
 def test_mapper_parameters_come_from_a_dict_with_every_key_checked():

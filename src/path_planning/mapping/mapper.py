@@ -27,8 +27,16 @@ last scan and takes only the translation from the wheels, whose heading is what 
 slip turns the odometry; a gyro's bias turns it by a few hundredths of a degree a minute), as
 Cartographer's TurtleBot3 configuration (``use_imu_data``) and the robot's own firmware do; a match
 may then move the heading only a little off the gyro's (``prior_yaw_gyro``), and a relocalization
-search it only within ``reloc_yaw_gyro`` (and turn it at most ``reloc_turn_gyro``) and its position
-within a window that grows more slowly with the distance lost (``reloc_growth_gyro``).
+search it only within ``reloc_yaw_gyro`` (refused beyond ``reloc_turn_gyro``; accepted, it shifts the
+robot without turning it) and its position within a window that grows more slowly with the
+distance lost (``reloc_growth_gyro``).
+
+With a gyro, each scan is inserted at its matched pose, but the next prediction starts from a
+*track* that keeps only a share of each match's correction (``gain_xy_gyro``, ``gain_yaw_gyro``): the
+wheels and the gyro of a TurtleBot3 err by millimetres a scan, a match by a centimetre where a wall is
+partly mapped, and always the same way there, so with the whole correction carried on the match
+errors added up scan after scan. A low gain averages them, as a complementary filter does, while a
+slip's offset still goes within seconds; a relocalization moves the track's position all the way.
 """
 from __future__ import annotations
 
@@ -69,6 +77,12 @@ class MapperConfig:
     max_provisional_scans: int = 5000  # a robot lost this long (17 min of 5 Hz scans) keeps its scans as they are
     lost_warning_every: float = 10.0  # m driven lost between warnings that it is still lost, naming why
                                       # its last relocalization was refused
+    gain_xy_gyro: float = 0.05       # with a gyro, the share of a match's correction of the position that the
+                                     # next prediction keeps (1: all of it, as without a gyro; a wall end mapped
+                                     # short pulled matches 1.2 cm a scan for 8 scans in mundo, each scan's
+                                     # prediction beginning where the last was pulled) ...
+    gain_yaw_gyro: float = 0.01      # ... and of the heading (the gyro drifts 0.3° in 10 min; the matched
+                                     # heading walked 3.9° off in that time)
     grid: GridSpec = GridSpec()
     model: SensorModel = SensorModel()
     matcher: MatcherConfig = MatcherConfig()
@@ -85,6 +99,9 @@ class MapperConfig:
                 raise ParamError(f"mapper parameter '{name}' must be a number >= 0, got {getattr(self, name)!r}")
         if not self.trusted_points >= 1:
             raise ParamError(f"mapper parameter 'trusted_points' must be >= 1, got {self.trusted_points!r}")
+        for name in ("gain_xy_gyro", "gain_yaw_gyro"):
+            if not 0 < getattr(self, name) <= 1:
+                raise ParamError(f"mapper parameter '{name}' must be in (0, 1], got {getattr(self, name)!r}")
         if not (math.isfinite(self.lost_warning_every) and self.lost_warning_every > 0):
             raise ParamError(f"mapper parameter 'lost_warning_every' must be > 0 m, got {self.lost_warning_every!r}")
 
@@ -137,6 +154,7 @@ class RobotTrack:
     last_odom: Optional[Pose] = None
     last_heading: Optional[float] = None    # the gyro's yaw at the last scan (None: no gyro)
     pose: Optional[Pose] = None             # corrected base pose in the map
+    track: Optional[Pose] = None            # the pose the next prediction starts from
     scans: int = 0
     accepted: int = 0
     last_match: Optional[MatchResult] = None
@@ -176,14 +194,14 @@ class MultiRobotMapper:
         return track
 
     def predict(self, name: str, odom_pose: Sequence[float], heading: Optional[float] = None) -> Pose:
-        """The base pose in the map predicted from odometry (last correction + increment); with the
+        """The base pose in the map predicted from odometry (the track + increment); with the
         gyro's ``heading``, turned by the gyro's change of heading since the last scan instead of the
         wheels'."""
         t = self._track(name)
         odom_pose = tuple(float(v) for v in odom_pose)
-        if t.pose is None or t.last_odom is None:
+        if t.track is None or t.last_odom is None:
             return compose(t.map_to_odom, odom_pose)
-        return compose(t.pose, self._step(t, odom_pose, heading))
+        return compose(t.track, self._step(t, odom_pose, heading))
 
     @staticmethod
     def _step(t: RobotTrack, odom_pose: Pose, heading: Optional[float]) -> Pose:
@@ -228,10 +246,12 @@ class MultiRobotMapper:
         for other in self.robots.values():   # a lost robot's anchor gets every scan but its own
             if other.lost and other is not t:
                 other.anchor.insert_scan(compose(pose, t.scan_offset), *scan, cfg.missing_ray_length)
+        relocalized = False
         if t.lost:
             t.lost_log.append((pose, t.untrusted, self.matcher.end_points(*scan, t.scan_offset)) + scan)
             if (len(t.lost_log) - 1) % cfg.reloc_every == 0:
                 pose = self._relocalize(t, pose, gyro=heading is not None)
+                relocalized = not t.lost
             if t.lost and t.lost_distance >= t.lost_warned + cfg.lost_warning_every:
                 t.lost_warned = t.lost_distance
                 self.warn(f"mapper: {t.name} still lost after {t.lost_distance:.1f} m: {t.refusals} relocalization"
@@ -240,6 +260,13 @@ class MultiRobotMapper:
                 self.warn(f"mapper: {t.name} lost for {t.lost_distance:.1f} m without relocalizing: its "
                           f"{len(t.lost_log)} provisional scans stay in the map as they were matched")
                 self._found(t)
+        if t.track is None:
+            t.track = pose
+        else:   # a relocalization moves the track's position all the way, its heading as a match does
+            gyro = heading is not None and t.last_heading is not None
+            kxy, kyaw = (1.0 if relocalized else cfg.gain_xy_gyro, cfg.gain_yaw_gyro) if gyro else (1.0, 1.0)
+            t.track = (guess[0] + kxy * (pose[0] - guess[0]), guess[1] + kxy * (pose[1] - guess[1]),
+                       wrap_angle(guess[2] + kyaw * wrap_angle(pose[2] - guess[2])))
         t.pose, t.last_odom, t.last_heading = pose, odom_pose, heading
         t.map_to_odom = compose(pose, inverse(odom_pose))
         t.scans += 1
@@ -279,7 +306,9 @@ class MultiRobotMapper:
         """The end points of the lost robot's last ``reloc_scans`` scans (at their provisional poses)
         relocalized against its anchor; on success the provisional scans' walls are moved, the
         correction spread over them in proportion to the untrusted distance up to each (the drift
-        grew there, not where the matches held the pose)."""
+        grew there, not where the matches held the pose). With a ``gyro`` the correction is a shift
+        alone: the gyro's heading, tracked, is within a few tenths of a degree, and relocalizations
+        turned lost stretches by up to 0.9°."""
         back = inverse(pose)
         xs, ys, bs, fs = [], [], [], []
         for pose_i, _, (px, py, beam, facing), *_ in t.lost_log[-self.config.reloc_scans:]:
@@ -299,6 +328,8 @@ class MultiRobotMapper:
                                      gyro=gyro)
         if refined:
             found = refined.pose
+        if gyro:   # the gyro's heading is the better one: the relocalization moves the robot, it does not turn it
+            found = (found[0], found[1], pose[2])
         d = (found[0] - pose[0], found[1] - pose[1], wrap_angle(found[2] - pose[2]))
         self.warn(f"mapper: {t.name} relocalized after {t.lost_distance:.1f} m lost: "
                   f"corrected by ({d[0]:+.2f} m, {d[1]:+.2f} m, {math.degrees(d[2]):+.1f}°), "
