@@ -81,8 +81,9 @@ class MapperConfig:
                                      # next prediction keeps (1: all of it, as without a gyro; a wall end mapped
                                      # short pulled matches 1.2 cm a scan for 8 scans in mundo, each scan's
                                      # prediction beginning where the last was pulled) ...
-    gain_yaw_gyro: float = 0.01      # ... and of the heading (the gyro drifts 0.3° in 10 min; the matched
-                                     # heading walked 3.9° off in that time)
+    gain_yaw_gyro: float = 0.1       # ... and of the heading (the simulator's gyro drifts 0.3° in 10 min, and
+                                     # the matched heading walked 3.9° off in that time; 0.01 held it better
+                                     # there but let a calibrated MPU-9250's drift, 1.7e-4 rad/s, turn it 3.6°)
     grid: GridSpec = GridSpec()
     model: SensorModel = SensorModel()
     matcher: MatcherConfig = MatcherConfig()
