@@ -227,6 +227,7 @@ class MultiRobotMapper:
         ranges = np.asarray(ranges, dtype=float).copy()
         angles = np.asarray(angles, dtype=float)
         guess = self.predict(name, odom_pose, heading)
+        gyro = heading is not None and t.last_heading is not None   # the gyro measured the turn since the last scan
         ranges = self._drop_other_robots(name, guess, ranges, angles)
         pose = guess
         scan = (ranges, angles, range_min, range_max)
@@ -234,7 +235,7 @@ class MultiRobotMapper:
             step = self._step(t, odom_pose, heading)
             dist = float(np.hypot(step[0], step[1]))
             result = self.matcher.match(self.grid, guess, *scan, t.scan_offset, motion=(dist, abs(step[2])),
-                                        gyro=heading is not None and t.last_heading is not None)
+                                        gyro=gyro)
             t.last_match = result
             if result:
                 pose = result.pose
@@ -264,7 +265,6 @@ class MultiRobotMapper:
         if t.track is None:
             t.track = pose
         else:   # a relocalization moves the track's position all the way, its heading as a match does
-            gyro = heading is not None and t.last_heading is not None
             kxy, kyaw = (1.0 if relocalized else cfg.gain_xy_gyro, cfg.gain_yaw_gyro) if gyro else (1.0, 1.0)
             t.track = (guess[0] + kxy * (pose[0] - guess[0]), guess[1] + kxy * (pose[1] - guess[1]),
                        wrap_angle(guess[2] + kyaw * wrap_angle(pose[2] - guess[2])))
