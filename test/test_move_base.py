@@ -183,6 +183,22 @@ class MoveBaseTest(unittest.TestCase):
         plan = self.make_plan(req).plan
         self.assertEqual((plan.poses[0].pose.position.x, plan.poses[0].pose.position.y), (-2.5, -0.5))
 
+    def test_8_a_goal_sent_right_after_a_cancel_is_driven(self):
+        """What an explorer does when it gives up a goal: cancel it and at once send the next. The
+        cancel ends the first goal only; the new one succeeds."""
+        c = self.clients["r2"]
+        for _ in range(3):   # the cancel and the goal land within one control tick most times: three tries
+            c.send_goal(goal(2.0, 3.0))
+            self.wait_moving("r2")
+            first = c.gh
+            c.cancel_goal()
+            c.send_goal(goal(3.5, 4.0))
+            self.assertTrue(c.wait_for_result(rospy.Duration(120)))
+            self.assertEqual(c.get_state(), GoalStatus.SUCCEEDED, c.get_goal_status_text())
+            self.assertEqual(first.get_goal_status(), GoalStatus.PREEMPTED)
+            self.assertLess(math.hypot(self.xy("r2")[0] - 3.5, self.xy("r2")[1] - 4.0), 0.1)
+
+
 
 if __name__ == "__main__":
     rospy.init_node("test_move_base")

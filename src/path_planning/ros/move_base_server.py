@@ -83,7 +83,8 @@ class MoveBaseServer:
     # -- callbacks (actionlib's threads): queue only ------------------------------------------------
     def _on_goal(self):
         goal = self.server.accept_new_goal()   # the previous goal, if active, becomes PREEMPTED
-        with self._lock:
+        with self._lock:   # a cancel still queued was the previous goal's: it must not end this one
+            self._requests = [r for r in self._requests if r[0] != "cancel"]
             self._requests.append(("goal", goal))
 
     def _on_preempt(self):
