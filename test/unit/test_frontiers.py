@@ -65,6 +65,24 @@ def test_distance_is_along_free_cells_not_through_walls():
     assert pocket[0].distance["r1"] > straight + 3.0            # around the wall's north end (about 5.6 m)
 
 
+def test_path_distance_shrinks_round_a_wall_while_the_straight_line_grows():
+    """The explorer's progress to a goal: a robot going north round a wall toward a goal east of it
+    moves away from the goal in a straight line but gets closer along the free cells."""
+    data = np.full((40, 40), 100, np.int8)
+    data[1:39, 1:39] = 0
+    data[1:30, 20] = 100
+    data[4:7, 24:27] = -1                       # the goal on an unknown cell, as a frontier's is
+    grid, goal = OccupancyGrid(data, RES), (2.55, 0.55)
+    before, after = (1.5, 0.5), (1.5, 2.5)      # it drives 2 m north, along the wall's west face
+    d0 = FrontierMap(grid, {"r1": before}).path_distance("r1", goal)
+    d1 = FrontierMap(grid, {"r1": after}).path_distance("r1", goal)
+    assert math.hypot(after[0] - goal[0], after[1] - goal[1]) > math.hypot(before[0] - goal[0], before[1] - goal[1])
+    assert d1 < d0 - 1.5, (d0, d1)
+    assert d1 == pytest.approx(0.55 + 0.65 + 2.45, abs=0.4)   # up past the wall's end, round it, down to the goal
+    assert FrontierMap(grid, {"r1": before}).path_distance("r1", (9.0, 9.0)) == math.inf   # off the map
+    assert FrontierMap(grid, {"r1": before}).path_distance("r2", goal) == math.inf        # no such robot
+
+
 def test_region_limits_the_search():
     fm = FrontierMap(corridor_map(), {"r1": (1.5, 1.0)}, FrontierParams(region=(0.0, 2.5, 0.0, 2.0)))
     assert fm.frontiers == []                                     # the corridor's end is outside

@@ -125,6 +125,22 @@ class FrontierMap:
         k = int(np.argmin(d))
         return int(ii[k] + i0), int(jj[k] + j0)
 
+    def path_distance(self, robot: str, xy: Point, reach: int = 2) -> float:
+        """m of the shortest free-cell path from ``robot`` to ``xy``: to a reached cell within ``reach``
+        cells of it (a frontier goal is on an unknown cell), then straight on; inf when none is. A
+        robot driving round a wall gets closer along it while the straight line grows."""
+        dist = self.dist.get(robot)
+        if dist is None:
+            return math.inf
+        i, j = self.cell_of(xy)
+        h, w = dist.shape
+        i0, i1, j0, j1 = max(i - reach, 0), min(i + reach + 1, w), max(j - reach, 0), min(j + reach + 1, h)
+        if i0 >= i1 or j0 >= j1:
+            return math.inf
+        cx, cy = self.centres(np.arange(i0, i1), np.arange(j0, j1))
+        d = dist[j0:j1, i0:i1] + np.hypot(cx[None, :] - xy[0], cy[:, None] - xy[1])
+        return float(d.min())
+
     # -- the search ----------------------------------------------------------------------------------
     def _search(self, robots) -> None:
         h, w = self.free.shape

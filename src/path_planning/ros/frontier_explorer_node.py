@@ -5,7 +5,8 @@ Every ``1/~planner_frequency`` s of sim time: the frontiers of the map as seen f
 ``map → <robot>/base_footprint``, :mod:`path_planning.mapping.frontiers`); a robot without a goal
 gets the cheapest frontier no other robot is heading for, sent as a MoveBase goal to
 ``/<robot>/move_base`` (the explorer is an actionlib client like any other). A goal is blacklisted
-when move_base aborts it, when the robot gets no closer to it for ``~progress_timeout`` s, or once
+when move_base aborts it, when the robot gets no closer to it (along the map's free cells) for
+``~progress_timeout`` s, or once
 reached (a frontier left where a robot stood cannot be seen from there); a robot whose frontier got
 explored on the way is sent to the next one; a robot whose move_base server left (its planner
 died) gets no goals until it is back, and its goal goes to the others. When no frontier is left
@@ -274,7 +275,9 @@ class FrontierExplorerNode:
                 rospy.logwarn("explorer: %s's goal (%.2f, %.2f) was preempted by another client", r, *s.goal)
                 s.goal = None
             else:
-                d = math.hypot(poses[r][0] - s.goal[0], poses[r][1] - s.goal[1])
+                d = fmap.path_distance(r, s.goal)   # along the map's free cells; the straight line
+                if not math.isfinite(d):             # grew for 30 s round a wall on a 25 m way to a goal 8 m off
+                    d = math.hypot(poses[r][0] - s.goal[0], poses[r][1] - s.goal[1])
                 if d < s.best - 0.1:
                     s.best, s.last_progress = d, now
                 elif now - s.last_progress > self.progress_timeout:
