@@ -6,8 +6,8 @@ import pytest
 
 from path_planning.mapio import OccupancyGrid
 from path_planning.errors import ParamError
-from path_planning.mapping.frontiers import (FrontierMap, FrontierParams, assign, frontier_near, open_frontiers,
-                                             return_goal)
+from path_planning.mapping.frontiers import (FrontierMap, FrontierParams, assign, frontier_near, goal_distance,
+                                             open_frontiers, return_goal)
 
 RES = 0.1
 
@@ -81,6 +81,9 @@ def test_path_distance_shrinks_round_a_wall_while_the_straight_line_grows():
     assert d1 == pytest.approx(0.55 + 0.65 + 2.45, abs=0.4)   # up past the wall's end, round it, down to the goal
     assert FrontierMap(grid, {"r1": before}).path_distance("r1", (9.0, 9.0)) == math.inf   # off the map
     assert FrontierMap(grid, {"r1": before}).path_distance("r2", goal) == math.inf        # no such robot
+    fm = FrontierMap(grid, {"r1": before})
+    assert goal_distance(fm, "r1", before, goal) == pytest.approx(fm.path_distance("r1", goal))
+    assert goal_distance(fm, "r1", before, (9.0, 9.0)) == pytest.approx(math.hypot(7.5, 8.5))  # no path: straight
 
 
 def test_region_limits_the_search():

@@ -279,6 +279,13 @@ def return_goal(state: Optional[Mapping], params: FrontierParams, returned: Opti
     return float(pose[0]), float(pose[1])
 
 
+def goal_distance(fmap: FrontierMap, robot: str, xy: Point, goal: Point) -> float:
+    """How far ``robot`` at ``xy`` still is from ``goal``, for the progress timeout: along the map's free
+    cells (:meth:`FrontierMap.path_distance`), in a straight line where the map has no such path."""
+    d = fmap.path_distance(robot, goal)
+    return d if math.isfinite(d) else math.hypot(xy[0] - goal[0], xy[1] - goal[1])
+
+
 def open_frontiers(fmap: FrontierMap, blacklist: Sequence[Point], params: FrontierParams) -> List[Frontier]:
     """The frontiers some robot reaches that are not blacklisted: exploration is done when none is left."""
     return [f for f in fmap.frontiers if not _near(f.goal, blacklist, params.blacklist_radius)

@@ -40,8 +40,8 @@ from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 from std_msgs.msg import String
 
 from path_planning.errors import ParamError, PathPlanningError, report
-from path_planning.mapping.frontiers import (FrontierMap, FrontierParams, assign, frontier_near, open_frontiers,
-                                             return_goal)
+from path_planning.mapping.frontiers import (FrontierMap, FrontierParams, assign, frontier_near, goal_distance,
+                                             open_frontiers, return_goal)
 from path_planning.ros.explorer_node import save_map_file
 from path_planning.ros.fleet_peers import fleet_names
 from path_planning.ros.map_msgs import from_msg
@@ -259,7 +259,7 @@ class FrontierExplorerNode:
                 continue
             state = s.client.get_state()
             if s.returning:
-                self._follow_return(s, state, poses[r], now)
+                self._follow_return(s, state, goal_distance(fmap, r, poses[r], s.goal), now)
                 continue
             if state == GoalStatus.SUCCEEDED:
                 # a frontier still there once the robot stood at its goal cannot be seen from there
@@ -275,9 +275,7 @@ class FrontierExplorerNode:
                 rospy.logwarn("explorer: %s's goal (%.2f, %.2f) was preempted by another client", r, *s.goal)
                 s.goal = None
             else:
-                d = fmap.path_distance(r, s.goal)   # along the map's free cells; the straight line
-                if not math.isfinite(d):             # grew for 30 s round a wall on a 25 m way to a goal 8 m off
-                    d = math.hypot(poses[r][0] - s.goal[0], poses[r][1] - s.goal[1])
+                d = goal_distance(fmap, r, poses[r], s.goal)
                 if d < s.best - 0.1:
                     s.best, s.last_progress = d, now
                 elif now - s.last_progress > self.progress_timeout:
@@ -292,10 +290,9 @@ class FrontierExplorerNode:
                     retarget.append(r)
         return retarget
 
-    def _follow_return(self, s: Robot, state, pose, now: float) -> None:
-        """A way back ends when reached, aborted or stalled (never blacklisted: it is no frontier); the
-        robot explores again, lost or not."""
-        d = math.hypot(pose[0] - s.goal[0], pose[1] - s.goal[1])
+    def _follow_return(self, s: Robot, state, d: float, now: float) -> None:
+        """A way back ends when reached, aborted or stalled (no closer than ``d`` m for the progress
+        timeout; never blacklisted: it is no frontier); the robot explores again, lost or not."""
         if d < s.best - 0.1:
             s.best, s.last_progress = d, now
         ended = {GoalStatus.SUCCEEDED: "reached", GoalStatus.PREEMPTED: "preempted by another client",
