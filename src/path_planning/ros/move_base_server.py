@@ -63,8 +63,9 @@ class MoveBaseServer:
     def __init__(self, node):
         self.node = node
         self._lock = threading.Lock()
-        self._requests = []            # ("goal", goal_msg) | ("cancel", None), in arrival order
+        self._requests = []            # ("goal", (id, goal_msg)) | ("cancel", id), in arrival order
         self._active = False
+        self._goal_id = ""             # the id of the goal the control loop drives (or drove last)
         self._deadline = math.inf
         self.server = actionlib.SimpleActionServer("move_base", MoveBaseAction, auto_start=False)
         self.server.register_goal_callback(self._on_goal)
@@ -83,15 +84,14 @@ class MoveBaseServer:
     # -- callbacks (actionlib's threads): queue only ------------------------------------------------
     def _on_goal(self):
         goal = self.server.accept_new_goal()   # the previous goal, if active, becomes PREEMPTED
-        with self._lock:   # a cancel still queued was the previous goal's: it must not end this one
-            self._requests = [r for r in self._requests if r[0] != "cancel"]
-            self._requests.append(("goal", goal))
+        with self._lock:
+            self._requests.append(("goal", (self.server.current_goal.get_goal_id().id, goal)))
 
     def _on_preempt(self):
         if self.server.is_new_goal_available():
             return                              # replaced by a new goal: _on_goal follows
         with self._lock:
-            self._requests.append(("cancel", None))
+            self._requests.append(("cancel", self.server.current_goal.get_goal_id().id))
         self.node.pub_cmd.publish(Twist())     # stop now; the control loop ends the goal on its next tick
 
     # -- conversions ---------------------------------------------------------------------------------
@@ -119,10 +119,16 @@ class MoveBaseServer:
         return fb
 
     def _end(self, how: str, text: str) -> None:
+        """End the goal the control loop drives, unless a new goal has replaced it since (actionlib
+        set it PREEMPTED then, and the server's current goal, which ``set_*`` would end, is the new
+        one: an explorer that cancelled a goal and at once sent the next saw the next one preempted)."""
         self._active = False
-        log = rospy.loginfo if how == "succeeded" else rospy.logwarn
-        log("%s move_base: goal %s%s", self.node.robot, how, f": {text}" if text else "")
-        getattr(self.server, f"set_{how}")(MoveBaseResult(), text)
+        with self.server.lock:   # actionlib's: no goal is accepted between the check and the end
+            if self.server.current_goal.get_goal_id().id != self._goal_id:
+                return
+            log = rospy.loginfo if how == "succeeded" else rospy.logwarn
+            log("%s move_base: goal %s%s", self.node.robot, how, f": {text}" if text else "")
+            getattr(self.server, f"set_{how}")(MoveBaseResult(), text)
 
     # -- the control loop's side -----------------------------------------------------------------------
     def publish_status(self, now: float) -> None:
@@ -137,13 +143,13 @@ class MoveBaseServer:
         goal leaves the mission idle: the node's loop then commands zero velocity)."""
         with self._lock:
             requests, self._requests = self._requests, []
-        for kind, goal in requests:
+        for kind, what in requests:
             if kind == "cancel":
-                if self._active:
+                if self._active and what == self._goal_id:
                     self.node.mission.cancel()
                     self._end("preempted", "canceled by the client")
                 continue
-            self._active = True
+            (self._goal_id, goal), self._active = what, True
             try:
                 x, y = self.to_map(goal.target_pose, "goal.target_pose")
             except GoalError as exc:
