@@ -6,8 +6,8 @@ import pytest
 
 from path_planning.mapio import OccupancyGrid
 from path_planning.errors import ParamError
-from path_planning.mapping.frontiers import (FrontierMap, FrontierParams, assign, frontier_near, goal_distance,
-                                             open_frontiers, return_goal)
+from path_planning.mapping.frontiers import (FrontierMap, FrontierParams, assign, closer, frontier_near,
+                                             goal_distances, open_frontiers, return_goal)
 
 RES = 0.1
 
@@ -81,9 +81,6 @@ def test_path_distance_shrinks_round_a_wall_while_the_straight_line_grows():
     assert d1 == pytest.approx(0.55 + 0.65 + 2.45, abs=0.4)   # up past the wall's end, round it, down to the goal
     assert FrontierMap(grid, {"r1": before}).path_distance("r1", (9.0, 9.0)) == math.inf   # off the map
     assert FrontierMap(grid, {"r1": before}).path_distance("r2", goal) == math.inf        # no such robot
-    fm = FrontierMap(grid, {"r1": before})
-    assert goal_distance(fm, "r1", before, goal) == pytest.approx(fm.path_distance("r1", goal))
-    assert goal_distance(fm, "r1", before, (9.0, 9.0)) == pytest.approx(math.hypot(7.5, 8.5))  # no path: straight
 
 
 def test_region_limits_the_search():
@@ -164,3 +161,18 @@ def test_a_robot_lost_for_long_is_sent_back_once_per_loss():
     assert return_goal(lost, FrontierParams(return_when_lost=0.0), None) is None
     with pytest.raises(ParamError, match="return_when_lost"):
         FrontierParams(return_when_lost=-1.0)
+
+
+def test_progress_is_either_distance_shrinking():
+    """Round a wall the path shrinks while the line grows; through unknown cells (allow_unknown) the
+    line shrinks while the free cells lead nowhere: both are progress, neither shrinking is not."""
+    data = np.full((40, 40), 100, np.int8)
+    data[1:39, 1:39] = 0
+    data[1:30, 20] = 100
+    grid, goal = OccupancyGrid(data, RES), (2.55, 0.55)
+    d0 = goal_distances(FrontierMap(grid, {"r1": (1.5, 0.5)}), "r1", (1.5, 0.5), goal)
+    d1 = goal_distances(FrontierMap(grid, {"r1": (1.5, 2.5)}), "r1", (1.5, 2.5), goal)
+    assert d1[1] > d0[1] and closer(d1, d0) == (d1[0], d0[1])
+    far = goal_distances(FrontierMap(grid, {"r1": (1.5, 0.5)}), "r1", (2.5, 4.5), (2.5, 4.9))   # off the map
+    assert far[0] == math.inf and closer(far, (math.inf, 1.0)) == (math.inf, pytest.approx(0.4))
+    assert closer((5.0, 3.0), (5.05, 3.05)) is None                   # less than 0.1 m closer: no progress

@@ -279,11 +279,21 @@ def return_goal(state: Optional[Mapping], params: FrontierParams, returned: Opti
     return float(pose[0]), float(pose[1])
 
 
-def goal_distance(fmap: FrontierMap, robot: str, xy: Point, goal: Point) -> float:
+def goal_distances(fmap: FrontierMap, robot: str, xy: Point, goal: Point) -> Tuple[float, float]:
     """How far ``robot`` at ``xy`` still is from ``goal``, for the progress timeout: along the map's free
-    cells (:meth:`FrontierMap.path_distance`), in a straight line where the map has no such path."""
-    d = fmap.path_distance(robot, goal)
-    return d if math.isfinite(d) else math.hypot(xy[0] - goal[0], xy[1] - goal[1])
+    cells (:meth:`FrontierMap.path_distance`; inf where they lead nowhere near it) and in a straight
+    line. A robot makes progress while either shrinks: round a wall the path does while the line
+    grows; on a way through unknown cells (a planner with allow_unknown) the free cells may lead
+    nowhere, or the long way round, while the line shrinks."""
+    return fmap.path_distance(robot, goal), math.hypot(xy[0] - goal[0], xy[1] - goal[1])
+
+
+def closer(distances: Tuple[float, float], best: Tuple[float, float],
+           step: float = 0.1) -> Optional[Tuple[float, float]]:
+    """The new bests when either of :func:`goal_distances` is ``step`` m below its best so far, else None."""
+    if not any(d < b - step for d, b in zip(distances, best)):
+        return None
+    return min(distances[0], best[0]), min(distances[1], best[1])
 
 
 def open_frontiers(fmap: FrontierMap, blacklist: Sequence[Point], params: FrontierParams) -> List[Frontier]:

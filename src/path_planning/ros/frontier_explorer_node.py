@@ -29,7 +29,7 @@ import sys
 import threading
 import time
 from dataclasses import dataclass, fields
-from typing import List, Optional
+from typing import List, Optional, Tuple
 
 import actionlib
 import rospy
@@ -40,13 +40,14 @@ from nav_msgs.msg import OccupancyGrid as OccupancyGridMsg
 from std_msgs.msg import String
 
 from path_planning.errors import ParamError, PathPlanningError, report
-from path_planning.mapping.frontiers import (FrontierMap, FrontierParams, assign, frontier_near, goal_distance,
-                                             open_frontiers, return_goal)
+from path_planning.mapping.frontiers import (FrontierMap, FrontierParams, assign, closer, frontier_near,
+                                             goal_distances, open_frontiers, return_goal)
 from path_planning.ros.explorer_node import save_map_file
 from path_planning.ros.fleet_peers import fleet_names
 from path_planning.ros.map_msgs import from_msg
 from path_planning.ros.faults import init_node
 
+FAR = (math.inf, math.inf)   # no distance to a new goal yet
 NODE_KEYS = {"robots", "map_topic", "map_file", "planner_frequency", "progress_timeout", "max_time", "frame_id",
              "map_timeout"}
 FRONTIER_KEYS = {f.name for f in fields(FrontierParams)}
@@ -73,7 +74,7 @@ class Robot:
     name: str
     client: GoalClient
     goal: Optional[tuple] = None
-    best: float = math.inf          # closest it got to the goal, m
+    best: Tuple[float, float] = FAR  # closest it got to the goal, m: (along the map's free cells, straight)
     last_progress: float = 0.0      # sim time of the last 0.1 m of progress
     goals: int = 0
     gone: bool = False              # its move_base server left (its planner died): no goals for it
@@ -247,7 +248,7 @@ class FrontierExplorerNode:
             if goal is None:
                 continue
             s.client.send_goal(self._goal(goal))   # preempts its frontier goal (not blacklisted: nothing was wrong with it)
-            s.goal, s.best, s.last_progress, s.returning, s.returned = goal, math.inf, now, True, st["losses"]
+            s.goal, s.best, s.last_progress, s.returning, s.returned = goal, FAR, now, True, st["losses"]
             rospy.logwarn("explorer: %s lost by the mapper for %.1f m: back to (%.2f, %.2f), where its scans last "
                           "matched the map, to relocalize there", r, st["lost_distance"], *goal)
 
@@ -259,7 +260,7 @@ class FrontierExplorerNode:
                 continue
             state = s.client.get_state()
             if s.returning:
-                self._follow_return(s, state, goal_distance(fmap, r, poses[r], s.goal), now)
+                self._follow_return(s, state, goal_distances(fmap, r, poses[r], s.goal), now)
                 continue
             if state == GoalStatus.SUCCEEDED:
                 # a frontier still there once the robot stood at its goal cannot be seen from there
@@ -275,9 +276,9 @@ class FrontierExplorerNode:
                 rospy.logwarn("explorer: %s's goal (%.2f, %.2f) was preempted by another client", r, *s.goal)
                 s.goal = None
             else:
-                d = goal_distance(fmap, r, poses[r], s.goal)
-                if d < s.best - 0.1:
-                    s.best, s.last_progress = d, now
+                best = closer(goal_distances(fmap, r, poses[r], s.goal), s.best)
+                if best is not None:
+                    s.best, s.last_progress = best, now
                 elif now - s.last_progress > self.progress_timeout:
                     rospy.logwarn("explorer: %s made no progress to (%.2f, %.2f) for %.0f s: blacklisted",
                                   r, *s.goal, self.progress_timeout)
@@ -290,11 +291,13 @@ class FrontierExplorerNode:
                     retarget.append(r)
         return retarget
 
-    def _follow_return(self, s: Robot, state, d: float, now: float) -> None:
-        """A way back ends when reached, aborted or stalled (no closer than ``d`` m for the progress
-        timeout; never blacklisted: it is no frontier); the robot explores again, lost or not."""
-        if d < s.best - 0.1:
-            s.best, s.last_progress = d, now
+    def _follow_return(self, s: Robot, state, d: Tuple[float, float], now: float) -> None:
+        """A way back ends when reached, aborted or stalled (no closer, ``d`` m along the map and in a
+        straight line, for the progress timeout; never blacklisted: it is no frontier); the robot
+        explores again, lost or not."""
+        best = closer(d, s.best)
+        if best is not None:
+            s.best, s.last_progress = best, now
         ended = {GoalStatus.SUCCEEDED: "reached", GoalStatus.PREEMPTED: "preempted by another client",
                  GoalStatus.RECALLED: "preempted by another client", **ENDED}.get(state)
         if ended is None and now - s.last_progress > self.progress_timeout:
@@ -317,7 +320,7 @@ class FrontierExplorerNode:
 
     def _send(self, s: Robot, f, now: float) -> None:
         s.client.send_goal(self._goal(f.goal))
-        s.goal, s.best, s.last_progress = f.goal, math.inf, now
+        s.goal, s.best, s.last_progress = f.goal, FAR, now
         s.goals += 1
         rospy.loginfo("explorer: %s -> frontier of %.1f m at (%.2f, %.2f), %.1f m away, cost %.2f", s.name, f.size,
                       f.goal[0], f.goal[1], f.distance[s.name], f.cost(s.name, self.params))
