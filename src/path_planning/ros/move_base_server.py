@@ -123,7 +123,9 @@ class MoveBaseServer:
         set it PREEMPTED then, and the server's current goal, which ``set_*`` would end, is the new
         one: an explorer that cancelled a goal and at once sent the next saw the next one preempted)."""
         self._active = False
-        with self.server.lock:   # actionlib's: no goal is accepted between the check and the end
+        # actionlib's two locks, in its own order (the other deadlocked against a cancel coming in):
+        # no goal is accepted between the check and the end
+        with self.server.action_server.lock, self.server.lock:
             if self.server.current_goal.get_goal_id().id != self._goal_id:
                 return
             log = rospy.loginfo if how == "succeeded" else rospy.logwarn
