@@ -31,7 +31,7 @@
   <arg name="gain_scale" default="1.0" doc="see potential_scale"/>
   <arg name="min_frontier_size" default="0.5" doc="m: smaller frontiers are ignored"/>
   <arg name="return_when_lost" default="" doc="m a robot has driven lost by the mapper (its matches untrusted) before the explorer sends it back, once per loss, to where its scans last matched the map (empty or 0: never, FrontierParams' default), e.g. 8"/>
-  <arg name="progress_timeout" default="30.0" doc="s of sim time without getting closer to a goal (along the map's free cells) before it is blacklisted"/>
+  <arg name="progress_timeout" default="30.0" doc="s of sim time without getting closer to a goal (along the map's free cells or in a straight line) before it is blacklisted"/>
   <arg name="region" default="[-6.0, 6.0, -6.0, 6.0]" doc="explore only inside [x_min, x_max, y_min, y_max] (the planners' bounds)"/>
   <arg name="growth_window" default="30.0" doc="explore:=routes: s; ends when the map grew less than min_growth over this window"/>
   <arg name="min_growth" default="0.5" doc="explore:=routes: m² (see growth_window)"/>

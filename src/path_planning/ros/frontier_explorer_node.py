@@ -5,8 +5,8 @@ Every ``1/~planner_frequency`` s of sim time: the frontiers of the map as seen f
 ``map → <robot>/base_footprint``, :mod:`path_planning.mapping.frontiers`); a robot without a goal
 gets the cheapest frontier no other robot is heading for, sent as a MoveBase goal to
 ``/<robot>/move_base`` (the explorer is an actionlib client like any other). A goal is blacklisted
-when move_base aborts it, when the robot gets no closer to it (along the map's free cells) for
-``~progress_timeout`` s, or once
+when move_base aborts it, when the robot gets no closer to it (along the map's free cells nor in a
+straight line) for ``~progress_timeout`` s, or once
 reached (a frontier left where a robot stood cannot be seen from there); a robot whose frontier got
 explored on the way is sent to the next one; a robot whose move_base server left (its planner
 died) gets no goals until it is back, and its goal goes to the others. When no frontier is left
