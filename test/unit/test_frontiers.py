@@ -22,6 +22,14 @@ def corridor_map():
     return OccupancyGrid(data, RES)
 
 
+def room_with_a_wall():
+    """A 4 m x 4 m walled room, all known free, with a wall at x 2.0 from the south edge to y 3.0."""
+    data = np.full((40, 40), 100, np.int8)
+    data[1:39, 1:39] = 0
+    data[1:30, 20] = 100
+    return data
+
+
 def test_one_frontier_at_the_corridor_end_with_its_size_distance_and_goal():
     fm = FrontierMap(corridor_map(), {"r1": (1.5, 1.0)})
     assert len(fm.frontiers) == 1 and not fm.unreachable
@@ -54,9 +62,7 @@ def test_a_frontier_too_narrow_for_the_robot_has_no_goal():
 
 
 def test_distance_is_along_free_cells_not_through_walls():
-    data = np.full((40, 40), 100, np.int8)   # a walled room
-    data[1:39, 1:39] = 0
-    data[1:30, 20] = 100               # a wall from the south edge, open at the north
+    data = room_with_a_wall()
     data[1:5, 35:39] = -1              # an unknown pocket in the corner east of the wall
     fm = FrontierMap(OccupancyGrid(data, RES), {"r1": (1.0, 0.5)}, FrontierParams(min_frontier_size=0.2))
     pocket = [f for f in fm.frontiers if f.centroid[0] > 3.0]
@@ -68,9 +74,7 @@ def test_distance_is_along_free_cells_not_through_walls():
 def test_path_distance_shrinks_round_a_wall_while_the_straight_line_grows():
     """The explorer's progress to a goal: a robot going north round a wall toward a goal east of it
     moves away from the goal in a straight line but gets closer along the free cells."""
-    data = np.full((40, 40), 100, np.int8)
-    data[1:39, 1:39] = 0
-    data[1:30, 20] = 100
+    data = room_with_a_wall()
     data[4:7, 24:27] = -1                       # the goal on an unknown cell, as a frontier's is
     grid, goal = OccupancyGrid(data, RES), (2.55, 0.55)
     before, after = (1.5, 0.5), (1.5, 2.5)      # it drives 2 m north, along the wall's west face
@@ -166,10 +170,7 @@ def test_a_robot_lost_for_long_is_sent_back_once_per_loss():
 def test_progress_is_either_distance_shrinking():
     """Round a wall the path shrinks while the line grows; through unknown cells (allow_unknown) the
     line shrinks while the free cells lead nowhere: both are progress, neither shrinking is not."""
-    data = np.full((40, 40), 100, np.int8)
-    data[1:39, 1:39] = 0
-    data[1:30, 20] = 100
-    grid, goal = OccupancyGrid(data, RES), (2.55, 0.55)
+    grid, goal = OccupancyGrid(room_with_a_wall(), RES), (2.55, 0.55)
     d0 = goal_distances(FrontierMap(grid, {"r1": (1.5, 0.5)}), "r1", (1.5, 0.5), goal)
     d1 = goal_distances(FrontierMap(grid, {"r1": (1.5, 2.5)}), "r1", (1.5, 2.5), goal)
     assert d1[1] > d0[1] and closer(d1, d0) == (d1[0], d0[1])
