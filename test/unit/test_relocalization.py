@@ -318,3 +318,39 @@ def test_the_relocalization_window_grows_more_slowly_with_a_gyro():
     assert cfg.reloc_reach(46.0, gyro=True) < 1.0
     with pytest.raises(ParamError, match="reloc_growth_gyro"):
         MapperConfig(reloc_growth_gyro=-0.01)
+
+
+def _gyro_jump_drive(jump: float, cfg: MapperConfig):
+    """Drive the room with a gyro, the odometry's position sliding ``jump`` m sideways (the heading
+    held) while the laser sees nothing for 1.2 m, then the walls again; the mapper's track and warnings."""
+    world = room_world()
+    warnings = []
+    mapper = MultiRobotMapper(cfg, warn=warnings.append)
+    mapper.add_robot("a")
+    blind = range(25, 45)
+    for k in range(80):
+        true = (-2.6 + 0.06 * k, -1.2 + 0.01 * k, 0.1 * math.sin(0.2 * k))
+        slid = jump * min(max(k - blind.start, 0), len(blind)) / len(blind)
+        ranges = np.full(360, np.inf) if k in blind else scan(world, true)
+        mapper.add_scan("a", (true[0], true[1] + slid, true[2]), ranges, ANGLES, R_MIN, R_MAX, heading=true[2])
+    return mapper.robots["a"], warnings, true
+
+
+def test_with_a_gyro_a_relocalization_moves_the_robot_no_farther_than_its_wheels_can_have_slipped():
+    """With the heading held, odometry drifts by the wheels' slip alone, a few cm over metres; in mundo
+    the relocalizations that moved a robot 0.55 m were onto the wrong walls. A move beyond
+    ``reloc_move_gyro`` + ``reloc_move_per_m_gyro`` · (m lost) is refused and named; a small one is taken."""
+    cfg = MapperConfig(grid=SMALL, lost_warning_every=1.0)
+    assert cfg.reloc_max_move(5.3, gyro=True) < 0.3 and cfg.reloc_max_move(5.3, gyro=False) == math.inf
+    small, _, true = _gyro_jump_drive(0.12, cfg)
+    assert small.relocalizations >= 1 and not small.lost
+    assert math.hypot(small.pose[0] - true[0], small.pose[1] - true[1]) < 0.06, small.pose
+    far, warnings, _ = _gyro_jump_drive(0.45, cfg)
+    assert far.lost and far.relocalizations == 0, far
+    assert any(re.search(r"the last because it would move the robot 0\.4\d m, farther than its odometry "
+                         r"can have drifted in \d\.\d m lost \(0\.2\d m\)", w) for w in warnings), warnings
+    wide, _, _ = _gyro_jump_drive(0.45, MapperConfig(grid=SMALL, reloc_move_gyro=0.6))
+    assert wide.relocalizations >= 1 and not wide.lost
+    assert math.hypot(wide.pose[0] - true[0], wide.pose[1] - true[1]) < 0.06, wide.pose
+    with pytest.raises(ParamError, match="reloc_move_per_m_gyro"):
+        MapperConfig(reloc_move_per_m_gyro=-0.01)

@@ -74,6 +74,11 @@ class MapperConfig:
                                      # their slip along the path alone: 0.1 m after 18 m in mundo; 0.05
                                      # let a robot lost 46 m relocalize 2.5 m off, onto the wrong walls) ...
     reloc_max_xy: float = 2.0        # ... up to this half width (odometry drifts with the distance)
+    reloc_move_gyro: float = 0.2     # m: with a gyro, a relocalization that moves the robot farther than
+    reloc_move_per_m_gyro: float = 0.01  # this plus this per m lost is refused: the wheels' slip alone
+                                     # drifts less (at most 0.19 m, after 19 m, before 113 relocalizations
+                                     # in mundo replays), and moves beyond it were onto the wrong walls
+                                     # (0.56 m after 5.3 m lost, 0.55 m after 26.5 m)
     max_provisional_scans: int = 5000  # a robot lost this long (17 min of 5 Hz scans) keeps its scans as they are
     lost_warning_every: float = 10.0  # m driven lost between warnings that it is still lost, naming why
                                       # its last relocalization was refused
@@ -95,7 +100,7 @@ class MapperConfig:
         for name in ("reloc_scans", "reloc_every", "max_provisional_scans"):
             if not getattr(self, name) >= 1:
                 raise ParamError(f"mapper parameter '{name}' must be >= 1, got {getattr(self, name)!r}")
-        for name in ("reloc_growth", "reloc_growth_gyro", "reloc_max_xy"):
+        for name in ("reloc_growth", "reloc_growth_gyro", "reloc_max_xy", "reloc_move_gyro", "reloc_move_per_m_gyro"):
             if not (math.isfinite(getattr(self, name)) and getattr(self, name) >= 0):
                 raise ParamError(f"mapper parameter '{name}' must be a number >= 0, got {getattr(self, name)!r}")
         if not self.trusted_points >= 1:
@@ -119,6 +124,14 @@ class MapperConfig:
         from the matcher's ``reloc_xy`` up to ``reloc_max_xy``."""
         growth = self.reloc_growth_gyro if gyro else self.reloc_growth
         return min(max(self.matcher.reloc_xy, growth * lost_distance), max(self.reloc_max_xy, self.matcher.reloc_xy))
+
+    def reloc_max_move(self, lost_distance: float, gyro: bool) -> float:
+        """How far (m) a relocalization may move a robot lost ``lost_distance`` m: with a ``gyro``, as far
+        as its wheels can have slipped; without one, anywhere in the search window (the heading's
+        drift swings the position with it)."""
+        if not gyro:
+            return math.inf
+        return self.reloc_move_gyro + self.reloc_move_per_m_gyro * lost_distance
 
 
 def _from_dict(cls, data: Mapping[str, Any], prefix: str):
@@ -309,7 +322,8 @@ class MultiRobotMapper:
         correction spread over them in proportion to the untrusted distance up to each (the drift
         grew there, not where the matches held the pose). With a ``gyro`` the correction is a shift
         alone: the gyro's heading, tracked, is within a few tenths of a degree, and relocalizations
-        turned lost stretches by up to 0.9°."""
+        turned lost stretches by up to 0.9°. A pose farther than :meth:`MapperConfig.reloc_max_move` is
+        refused (the robot stays lost; the reason goes into its next still-lost warning)."""
         back = inverse(pose)
         xs, ys, bs, fs = [], [], [], []
         for pose_i, _, (px, py, beam, facing), *_ in t.lost_log[-self.config.reloc_scans:]:
@@ -332,6 +346,12 @@ class MultiRobotMapper:
         if gyro:   # the gyro's heading is the better one: the relocalization moves the robot, it does not turn it
             found = (found[0], found[1], pose[2])
         d = (found[0] - pose[0], found[1] - pose[1], wrap_angle(found[2] - pose[2]))
+        move, most = math.hypot(d[0], d[1]), self.config.reloc_max_move(t.lost_distance, gyro)
+        if move > most:   # a better match of the recent scans far off than near: wrong walls, or a jump
+            t.refusals += 1
+            t.last_refusal = (f"it would move the robot {move:.2f} m, farther than its odometry can have "
+                              f"drifted in {t.lost_distance:.1f} m lost ({most:.2f} m)")
+            return pose
         self.warn(f"mapper: {t.name} relocalized after {t.lost_distance:.1f} m lost: "
                   f"corrected by ({d[0]:+.2f} m, {d[1]:+.2f} m, {math.degrees(d[2]):+.1f}°), "
                   f"{100 * reloc.inliers:.0f} % of its recent end points on the map, "
