@@ -320,20 +320,30 @@ def test_the_relocalization_window_grows_more_slowly_with_a_gyro():
         MapperConfig(reloc_growth_gyro=-0.01)
 
 
-def _gyro_jump_drive(jump: float, cfg: MapperConfig):
+def _gyro_jump_scans(jump: float):
     """Drive the room with a gyro, the odometry's position sliding ``jump`` m sideways (the heading
-    held) while the laser sees nothing for 1.2 m, then the walls again; the mapper's track and warnings."""
+    held) while the laser sees nothing for 1.2 m, then the walls again: the scans as recorded."""
     world = room_world()
-    warnings = []
-    mapper = MultiRobotMapper(cfg, warn=warnings.append)
-    mapper.add_robot("a")
     blind = range(25, 45)
+    scans = []
     for k in range(80):
         true = (-2.6 + 0.06 * k, -1.2 + 0.01 * k, 0.1 * math.sin(0.2 * k))
         slid = jump * min(max(k - blind.start, 0), len(blind)) / len(blind)
         ranges = np.full(360, np.inf) if k in blind else scan(world, true)
-        mapper.add_scan("a", (true[0], true[1] + slid, true[2]), ranges, ANGLES, R_MIN, R_MAX, heading=true[2])
-    return mapper.robots["a"], warnings, true
+        scans.append(RecordedScan("a", 0.2 * k, (true[0], true[1] + slid, true[2]), ranges, ANGLES, R_MIN, R_MAX,
+                                  true, heading=true[2]))
+    return scans
+
+
+def _gyro_jump_drive(jump: float, cfg: MapperConfig):
+    """The mapper's track and warnings after :func:`_gyro_jump_scans`, and the true end pose."""
+    warnings = []
+    mapper = MultiRobotMapper(cfg, warn=warnings.append)
+    mapper.add_robot("a")
+    scans = _gyro_jump_scans(jump)
+    for s in scans:
+        mapper.add_scan("a", s.odom_pose, s.ranges, s.angles, s.range_min, s.range_max, heading=s.heading)
+    return mapper.robots["a"], warnings, scans[-1].truth
 
 
 def test_with_a_gyro_a_relocalization_moves_the_robot_no_farther_than_its_wheels_can_have_slipped():
@@ -347,8 +357,13 @@ def test_with_a_gyro_a_relocalization_moves_the_robot_no_farther_than_its_wheels
     assert math.hypot(small.pose[0] - true[0], small.pose[1] - true[1]) < 0.06, small.pose
     far, warnings, _ = _gyro_jump_drive(0.45, cfg)
     assert far.lost and far.relocalizations == 0, far
+    assert sum("a: a relocalization refused: it would move the robot" in w for w in warnings) == 1, warnings
     assert any(re.search(r"the last because it would move the robot 0\.4\d m, farther than its odometry "
                          r"can have drifted in \d\.\d m lost \(0\.2\d m\)", w) for w in warnings), warnings
+    lines = []
+    replay(_gyro_jump_scans(0.45), cfg, trace=lines.append)
+    refused = [line for line in lines if "a relocalization refused as too far: true error" in line]
+    assert len(refused) == 1 and float(refused[0].split("true error ")[1].split()[0]) > 0.3, lines
     wide, _, _ = _gyro_jump_drive(0.45, MapperConfig(grid=SMALL, reloc_move_gyro=0.6))
     assert wide.relocalizations >= 1 and not wide.lost
     assert math.hypot(wide.pose[0] - true[0], wide.pose[1] - true[1]) < 0.06, wide.pose

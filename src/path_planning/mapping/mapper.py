@@ -183,6 +183,7 @@ class RobotTrack:
     refusals: int = 0                       # relocalizations refused since it got lost ...
     last_refusal: str = ""                  # ... and why the last one was
     lost_warned: float = 0.0                # m lost at the last warning that it still was
+    far_refused: bool = False               # a relocalization too far off was refused (and named) in this loss
     anchor: Optional[LogOddsGrid] = None    # while lost: the map without its provisional scans
     lost_log: list = field(default_factory=list)  # while lost, per scan: (pose, untrusted, end points, ranges,
                                                   # angles, range_min, range_max)
@@ -351,6 +352,10 @@ class MultiRobotMapper:
             t.refusals += 1
             t.last_refusal = (f"it would move the robot {move:.2f} m, farther than its odometry can have "
                               f"drifted in {t.lost_distance:.1f} m lost ({most:.2f} m)")
+            if not t.far_refused:   # once per loss: it may be refused scan after scan where it stands
+                t.far_refused = True
+                self.warn(f"mapper: {t.name}: a relocalization refused: {t.last_refusal}; "
+                          f"{100 * reloc.inliers:.0f} % of its recent end points on the map there")
             return pose
         self.warn(f"mapper: {t.name} relocalized after {t.lost_distance:.1f} m lost: "
                   f"corrected by ({d[0]:+.2f} m, {d[1]:+.2f} m, {math.degrees(d[2]):+.1f}°), "
@@ -385,7 +390,7 @@ class MultiRobotMapper:
     @staticmethod
     def _found(t: RobotTrack) -> None:
         t.lost, t.untrusted, t.lost_distance, t.anchor, t.lost_log = False, 0.0, 0.0, None, []
-        t.refusals, t.last_refusal, t.lost_warned = 0, "", 0.0
+        t.refusals, t.last_refusal, t.lost_warned, t.far_refused = 0, "", 0.0, False
 
     def _drop_other_robots(self, name: str, pose: Pose, ranges: np.ndarray, angles: np.ndarray) -> np.ndarray:
         others = [t.pose for n, t in self.robots.items() if n != name and t.pose is not None]

@@ -127,7 +127,8 @@ def replay(scans: Sequence[RecordedScan], mapper_config: MapperConfig = MapperCo
     scans give the same map, so a matcher change is measured on one trajectory, without ROS.
 
     With ``trace``, what went wrong where, in lines stamped with the run's time: the mapper's warnings
-    (lost, relocalized), each relocalization's true error before and after it, and every
+    (lost, relocalized), each relocalization's true error before and after it (and where one was
+    refused as too far, the true error the robot kept), and every
     ``trace_every`` s per robot its error against the truth, whether it is lost, the untrusted
     distance and its last match."""
     start = time.perf_counter()
@@ -145,7 +146,7 @@ def replay(scans: Sequence[RecordedScan], mapper_config: MapperConfig = MapperCo
             mapper.add_robot(s.robot, scan_offset=scan_offset)
             errors[s.robot], heading[s.robot], next_line[s.robot] = [], [], 0.0
         track = mapper.robots[s.robot]
-        relocalizations = track.relocalizations
+        relocalizations, far_refused = track.relocalizations, track.far_refused
         guess = mapper.predict(s.robot, s.odom_pose, s.heading) if trace is not None else None   # the trace's "before"
         t0 = time.perf_counter()
         est = mapper.add_scan(s.robot, s.odom_pose, s.ranges, s.angles, s.range_min, s.range_max, s.heading)
@@ -161,6 +162,8 @@ def replay(scans: Sequence[RecordedScan], mapper_config: MapperConfig = MapperCo
             before = float(np.hypot(guess[0] - s.truth[0], guess[1] - s.truth[1]))
             trace(f"{now[0]:7.1f} {s.robot} relocalized: true error {before:.3f} -> {err:.3f} m, heading "
                   f"{np.degrees(wrap_angle(guess[2] - s.truth[2])):+.1f} -> {np.degrees(yaw):+.1f} deg")
+        if track.far_refused and not far_refused:
+            trace(f"{now[0]:7.1f} {s.robot} relocalization refused as too far: true error {err:.3f} m")
         if now[0] >= next_line[s.robot]:
             next_line[s.robot] += trace_every
             m = track.last_match
