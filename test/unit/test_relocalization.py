@@ -1,5 +1,6 @@
 """The mapper's trust and relocalization: a robot whose scans see nothing to match against keeps its
 scans provisional, and a wide correlative search puts them back where they belong."""
+import dataclasses
 import math
 import re
 
@@ -369,3 +370,27 @@ def test_with_a_gyro_a_relocalization_moves_the_robot_no_farther_than_its_wheels
     assert math.hypot(wide.pose[0] - true[0], wide.pose[1] - true[1]) < 0.06, wide.pose
     with pytest.raises(ParamError, match="reloc_move_per_m_gyro"):
         MapperConfig(reloc_move_per_m_gyro=-0.01)
+
+
+def test_a_relocalization_within_a_local_match_s_reach_keeps_what_the_prior_says(monkeypatch):
+    """The wide search has no motion prior: where a wall's faces are mapped a cell or two apart it may
+    land 0.1 m off a pose that was right (in mundo: a robot 0.05 m off after 67 m lost moved to
+    0.10 m off, and the whole map with it). A found pose within ``search_xy`` of the one the robot had
+    is re-matched from that one, whose prior weighs the move: a search made to land 0.1 m off
+    leaves the robot where it was; a move beyond the local match's reach stays the search's."""
+    found = CorrelativeMatcher.relocalize
+
+    def off_by(shift):
+        def relocalize(self, *args, **kwargs):
+            r = found(self, *args, **kwargs)
+            return dataclasses.replace(r, pose=(r.pose[0] + shift, r.pose[1], r.pose[2])) if r else r
+        return relocalize
+
+    monkeypatch.setattr(CorrelativeMatcher, "relocalize", off_by(0.1))
+    near, warnings, true = _gyro_jump_drive(0.0, MapperConfig(grid=SMALL))
+    assert near.relocalizations >= 1 and not near.lost
+    assert math.hypot(near.pose[0] - true[0], near.pose[1] - true[1]) < 0.05, near.pose
+    assert all("corrected by (+0.00 m," in w or "corrected by (-0.00 m," in w for w in warnings if "relocalized" in w), warnings
+    monkeypatch.setattr(CorrelativeMatcher, "relocalize", off_by(0.2))
+    far, _, _ = _gyro_jump_drive(0.0, MapperConfig(grid=SMALL, reloc_move_gyro=0.5))
+    assert far.relocalizations >= 1 and math.hypot(far.pose[0] - true[0], far.pose[1] - true[1]) > 0.15, far.pose

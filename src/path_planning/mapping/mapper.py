@@ -323,7 +323,8 @@ class MultiRobotMapper:
         correction spread over them in proportion to the untrusted distance up to each (the drift
         grew there, not where the matches held the pose). With a ``gyro`` the correction is a shift
         alone: the gyro's heading, tracked, is within a few tenths of a degree, and relocalizations
-        turned lost stretches by up to 0.9°. A pose farther than :meth:`MapperConfig.reloc_max_move` is
+        turned lost stretches by up to 0.9°, and a pose found within a local match's reach is re-matched
+        from the robot's own, whose prior weighs the move (the wide search has none). A pose farther than :meth:`MapperConfig.reloc_max_move` is
         refused (the robot stays lost; the reason goes into its next still-lost warning)."""
         back = inverse(pose)
         xs, ys, bs, fs = [], [], [], []
@@ -339,11 +340,14 @@ class MultiRobotMapper:
         if not reloc:
             t.refusals, t.last_refusal = t.refusals + 1, reloc.reason
             return pose
-        found = reloc.pose
-        refined = self.matcher.match(t.anchor, found, *t.lost_log[-1][3:], t.scan_offset,  # the last scan, finer
-                                     gyro=gyro)
+        found, last = reloc.pose, t.lost_log[-1][3:]
+        refined = self.matcher.match(t.anchor, found, *last, t.scan_offset, gyro=gyro)   # the last scan, finer
         if refined:
             found = refined.pose
+        if gyro and math.hypot(found[0] - pose[0], found[1] - pose[1]) <= self.matcher.config.search_xy:
+            near = self.matcher.match(t.anchor, pose, *last, t.scan_offset, gyro=gyro)   # within a local match's
+            if near:                          # reach: its prior, holding the pose the robot had, weighs the move
+                found = near.pose             # (without a gyro it would hold a heading the wheels turned)
         if gyro:   # the gyro's heading is the better one: the relocalization moves the robot, it does not turn it
             found = (found[0], found[1], pose[2])
         d = (found[0] - pose[0], found[1] - pose[1], wrap_angle(found[2] - pose[2]))
