@@ -76,7 +76,7 @@ class MapperConfig:
     reloc_max_xy: float = 2.0        # ... up to this half width (odometry drifts with the distance)
     reloc_move_gyro: float = 0.2     # m: with a gyro, a relocalization that moves the robot farther than
     reloc_move_per_m_gyro: float = 0.01  # this plus this per m lost is refused: the wheels' slip alone
-                                     # drifts less (at most 0.19 m, after 19 m, before 113 relocalizations
+                                     # drifts less (at most 0.19 m, after 19 m, before 149 relocalizations
                                      # in mundo replays), and moves beyond it were onto the wrong walls
                                      # (0.56 m after 5.3 m lost, 0.55 m after 26.5 m)
     max_provisional_scans: int = 5000  # a robot lost this long (17 min of 5 Hz scans) keeps its scans as they are
@@ -324,8 +324,9 @@ class MultiRobotMapper:
         grew there, not where the matches held the pose). With a ``gyro`` the correction is a shift
         alone: the gyro's heading, tracked, is within a few tenths of a degree, and relocalizations
         turned lost stretches by up to 0.9°, and a pose found within a local match's reach is re-matched
-        from the robot's own, whose prior weighs the move (the wide search has none). A pose farther than :meth:`MapperConfig.reloc_max_move` is
-        refused (the robot stays lost; the reason goes into its next still-lost warning)."""
+        from the robot's own, whose prior weighs the move (the wide search has none). A pose farther
+        than :meth:`MapperConfig.reloc_max_move` is refused: the robot stays lost, and the first such
+        refusal in a loss is named in a warning."""
         back = inverse(pose)
         xs, ys, bs, fs = [], [], [], []
         for pose_i, _, (px, py, beam, facing), *_ in t.lost_log[-self.config.reloc_scans:]:
