@@ -162,13 +162,19 @@ def _blind_scans():
     return world, scans
 
 
-def _blind_drive(relocalize: bool):
-    world, scans = _blind_scans()
+def _fed(scans, cfg: MapperConfig):
+    """A mapper fed robot "a"'s recorded ``scans`` (their gyro headings too), and its warnings."""
     warnings = []
-    mapper = MultiRobotMapper(MapperConfig(grid=SMALL, relocalize=relocalize), warn=warnings.append)
+    mapper = MultiRobotMapper(cfg, warn=warnings.append)
     mapper.add_robot("a")
     for s in scans:
-        mapper.add_scan("a", s.odom_pose, s.ranges, s.angles, s.range_min, s.range_max)
+        mapper.add_scan("a", s.odom_pose, s.ranges, s.angles, s.range_min, s.range_max, heading=s.heading)
+    return mapper, warnings
+
+
+def _blind_drive(relocalize: bool):
+    world, scans = _blind_scans()
+    mapper, warnings = _fed(scans, MapperConfig(grid=SMALL, relocalize=relocalize))
     return map_quality(mapper.grid.to_grid(), world), mapper, warnings, scans[-1].truth
 
 
@@ -338,12 +344,8 @@ def _gyro_jump_scans(jump: float):
 
 def _gyro_jump_drive(jump: float, cfg: MapperConfig):
     """The mapper's track and warnings after :func:`_gyro_jump_scans`, and the true end pose."""
-    warnings = []
-    mapper = MultiRobotMapper(cfg, warn=warnings.append)
-    mapper.add_robot("a")
     scans = _gyro_jump_scans(jump)
-    for s in scans:
-        mapper.add_scan("a", s.odom_pose, s.ranges, s.angles, s.range_min, s.range_max, heading=s.heading)
+    mapper, warnings = _fed(scans, cfg)
     return mapper.robots["a"], warnings, scans[-1].truth
 
 
